@@ -1,0 +1,3 @@
+add_subdirectory(msg)
+add_subdirectory(dds)
+add_subdirectory(runtime)

@@ -1,0 +1,3 @@
+humanav_library(humanav_stream_monitor SOURCES lib/stream_statistics.cpp)
+humanav_executable(humanav_stream_monitor_node SOURCES node.cpp DEPS humanav_stream_monitor humanav_runtime)
+set_target_properties(humanav_stream_monitor_node PROPERTIES OUTPUT_NAME stream_monitor)

@@ -1,0 +1,3 @@
+humanav_library(humanav_test_pattern SOURCES lib/test_pattern.cpp DEPS humanav_msgs)
+humanav_executable(humanav_test_pattern_node SOURCES node.cpp DEPS humanav_test_pattern humanav_runtime)
+set_target_properties(humanav_test_pattern_node PROPERTIES OUTPUT_NAME test_pattern)

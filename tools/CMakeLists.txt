@@ -1,0 +1,1 @@
+# tools (recorder, player, topic, launch) are added as they land
