@@ -1,3 +1,4 @@
 add_subdirectory(msg)
 add_subdirectory(dds)
 add_subdirectory(runtime)
+add_subdirectory(process)

@@ -1,1 +1,9 @@
-
+# unit/: libraries on small data; contract/: one component as a black box over DDS;
+# scenario/: the stack on the simulator; bench/: evaluations run by ./humanav bench.
+add_subdirectory(contract/harness)
+add_subdirectory(unit)
+add_subdirectory(contract)
+add_subdirectory(mcap)      # MCAP: @mcap/core validation, record/play round trip, zero loss
+add_subdirectory(launch)    # launcher and the two-namespace test
+add_subdirectory(topic)     # topic tool and CDR decoding
+add_subdirectory(bench)     # benchmark executables (run by ./humanav bench)

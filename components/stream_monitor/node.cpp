@@ -37,6 +37,10 @@ struct StreamMonitorNode {
         c.reject(reader.topic().name, "no readable Header at the start of the sample");
         continue;
       }
+      if (header->stamp_ns <= 0) {
+        c.reject(reader.topic().name, "unstamped sample (header.stamp_ns <= 0)");
+        continue;
+      }
       c.count_in();
       stats.add(header->stamp_ns, header->seq, s.receive_time_ns);
     }

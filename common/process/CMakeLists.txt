@@ -1,0 +1,1 @@
+humanav_library(humanav_process SOURCES src/subprocess.cpp)

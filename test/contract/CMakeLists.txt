@@ -1,0 +1,7 @@
+humanav_test(contract_test_pattern SOURCES test_pattern_contract.cpp DEPS humanav_contract humanav_test_pattern LABELS contract)
+humanav_test(contract_stream_monitor SOURCES stream_monitor_contract.cpp DEPS humanav_contract humanav_runtime LABELS contract)
+humanav_test(contract_runtime SOURCES runtime_contract.cpp DEPS humanav_contract humanav_runtime LABELS contract)
+# the contract tests start the component executables
+add_dependencies(contract_test_pattern humanav_test_pattern_node)
+add_dependencies(contract_stream_monitor humanav_stream_monitor_node humanav_test_pattern_node)
+add_dependencies(contract_runtime humanav_test_pattern_node)

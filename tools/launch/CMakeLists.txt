@@ -1,0 +1,1 @@
+# owned by the launch work; see tools/CMakeLists.txt

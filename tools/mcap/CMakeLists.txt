@@ -1,0 +1,1 @@
+# owned by the mcap work; see tools/CMakeLists.txt

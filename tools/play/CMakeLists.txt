@@ -1,0 +1,1 @@
+# owned by the play work; see tools/CMakeLists.txt

@@ -1,0 +1,1 @@
+# owned by the record work; see tools/CMakeLists.txt

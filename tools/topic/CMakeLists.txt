@@ -1,0 +1,1 @@
+# owned by the topic work; see tools/CMakeLists.txt
