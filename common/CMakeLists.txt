@@ -1,3 +1,6 @@
+add_subdirectory(geometry)
+add_subdirectory(camera)
+add_subdirectory(robot)
 add_subdirectory(msg)
 add_subdirectory(dds)
 add_subdirectory(runtime)
