@@ -37,3 +37,9 @@ set_source_files_properties(${idl_sources} PROPERTIES COMPILE_OPTIONS "-w")
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${HUMANAV_GENERATED_DIR}/humanav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
 install(FILES ${IDL_FILES} ${IDL_DIR}/topics.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/humanav/idl)
+
+# Conversions IDL <-> Eigen / OpenCV (one place for them; PCL and OctoMap ones join when used).
+find_package(OpenCV REQUIRED COMPONENTS core)
+humanav_library(humanav_msg_conv SOURCES src/eigen.cpp src/opencv.cpp src/cloud.cpp
+  DEPS humanav_msgs humanav_geometry ${OpenCV_LIBS})
+target_include_directories(humanav_msg_conv PUBLIC ${OpenCV_INCLUDE_DIRS})
