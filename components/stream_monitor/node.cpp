@@ -17,10 +17,17 @@ const humanav::msg::TopicInfo& lookup_topic(const std::string& name) {
   return *topic;
 }
 
+// A deeper history than the producer's keep-last-1 so the monitor counts every sample that
+// reaches it, even when its thread is briefly busy.
+humanav::dds::RawReader make_reader(Component& c) {
+  const auto& topic = lookup_topic(c.params().get<std::string>("topic", "demo/test_pattern", "topic to monitor"));
+  int depth = c.params().get_in_range("history_depth", 64, 1, 100000, "reader history depth");
+  return humanav::dds::RawReader(c.participant(), topic, humanav::dds::reader_qos(topic.qos, depth));
+}
+
 struct StreamMonitorNode {
   explicit StreamMonitorNode(Component& c)
-      : reader(c.participant(), lookup_topic(c.params().get<std::string>("topic", "demo/test_pattern",
-                                                                           "topic to monitor"))),
+      : reader(make_reader(c)),
         stats(static_cast<int64_t>(c.params().get_in_range("window_s", 5.0, 0.1, 600.0, "averaging window") * 1e9)),
         writer(c.participant(), humanav::topics::diagnostics_stream_stats) {
     double period = c.params().get_in_range("report_period_s", 1.0, 0.05, 3600.0, "report interval");

@@ -20,8 +20,8 @@ namespace {
 class DdsTest : public ::testing::Test {
  protected:
   int domain = humanav::contract::unique_domain();
-  dds::Participant a{domain, humanav::contract::loopback_config()};
-  dds::Participant b{domain, humanav::contract::loopback_config()};
+  dds::Participant a{static_cast<dds_domainid_t>(domain), humanav::contract::loopback_config()};
+  dds::Participant b{static_cast<dds_domainid_t>(domain), humanav::contract::loopback_config()};
 };
 
 msg::Owned<humanav_msg_Image> make_image(uint32_t seq, size_t bytes) {
@@ -92,7 +92,7 @@ TEST_F(DdsTest, LatchedTopicReachesLateJoiner) {
 
 TEST_F(DdsTest, ReliableReaderDoesNotMatchBestEffortWriter) {
   dds::Writer<humanav_msg_Image> writer(a, topics::demo_test_pattern);  // sensor: best effort
-  dds::Reader<humanav_msg_Image> reader(b, topics::demo_test_pattern, dds::profile_qos(msg::QosProfile::command));
+  dds::Reader<humanav_msg_Image> reader(b, topics::demo_test_pattern, dds::reader_qos(msg::QosProfile::command));
   dds::Reader<humanav_msg_Image> sensor_reader(b, topics::demo_test_pattern);
   ASSERT_TRUE(sensor_reader.wait_for_writers(1, 5s));
   std::this_thread::sleep_for(200ms);
@@ -187,18 +187,18 @@ TEST(DdsErrors, CarryTheReturnCode) {
 }
 
 TEST(DdsQos, ProfilesMatchTheTopicTable) {
-  auto sensor = dds::profile_qos(msg::QosProfile::sensor);
+  auto sensor = dds::reader_qos(msg::QosProfile::sensor);
   dds_reliability_kind_t rel;
   dds_duration_t blocking;
   ASSERT_TRUE(dds_qget_reliability(sensor.get(), &rel, &blocking));
   EXPECT_EQ(rel, DDS_RELIABILITY_BEST_EFFORT);
-  auto latched = dds::profile_qos(msg::QosProfile::latched);
+  auto latched = dds::reader_qos(msg::QosProfile::latched);
   dds_durability_kind_t dur;
   ASSERT_TRUE(dds_qget_durability(latched.get(), &dur));
   EXPECT_EQ(dur, DDS_DURABILITY_TRANSIENT_LOCAL);
   dds_history_kind_t hist;
   int32_t depth;
-  auto command = dds::profile_qos(msg::QosProfile::command, 50);
+  auto command = dds::reader_qos(msg::QosProfile::command, 50);
   ASSERT_TRUE(dds_qget_history(command.get(), &hist, &depth));
   EXPECT_EQ(hist, DDS_HISTORY_KEEP_LAST);
   EXPECT_EQ(depth, 50);

@@ -49,18 +49,27 @@ Qos& Qos::partition(const char* name) {
   return *this;
 }
 
-Qos profile_qos(msg::QosProfile profile, std::optional<int32_t> depth) {
+Qos reader_qos(msg::QosProfile profile, std::optional<int32_t> depth) {
   Qos q;
   switch (profile) {
     case msg::QosProfile::sensor:
       q.best_effort().volatile_durability().keep_last(depth.value_or(1));
       break;
     case msg::QosProfile::command:
-      q.reliable(DDS_SECS(1)).volatile_durability().keep_last(depth.value_or(16));
+      q.reliable(DDS_SECS(1)).volatile_durability().keep_last(depth.value_or(64));
       break;
     case msg::QosProfile::latched:
       q.reliable(DDS_SECS(1)).transient_local().keep_last(depth.value_or(1));
       break;
+  }
+  return q;
+}
+
+Qos writer_qos(msg::QosProfile profile) {
+  Qos q = reader_qos(profile);
+  if (profile == msg::QosProfile::command) {
+    q.keep_all();
+    dds_qset_resource_limits(q.get(), kCommandWriterMaxSamples, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   }
   return q;
 }

@@ -40,13 +40,35 @@ const ddsi_sertype* probe_sertype(const Participant& participant, dds_entity_t t
 
 int64_t wall_clock_ns() { return dds_time(); }
 
+// A sample delivered through shared memory (iceoryx) carries the sample in its chunk rather than
+// CDR in the serdata; re-serialise it through the sample representation.
+void copy_cdr(ddsi_serdata* sd, const dds_topic_descriptor_t* descriptor, std::vector<uint8_t>& out) {
+#ifdef DDS_HAS_SHM
+  if (sd->iox_chunk) {
+    void* sample = dds_alloc(descriptor->m_size);
+    ddsi_serdata_to_sample(sd, sample, nullptr, nullptr);
+    ddsi_serdata* serialized = ddsi_serdata_from_sample(sd->type, SDK_DATA, sample);
+    dds_sample_free(sample, descriptor, DDS_FREE_ALL);
+    if (!serialized) throw DdsError(DDS_RETCODE_ERROR, "re-serialising a shared-memory sample");
+    out.resize(ddsi_serdata_size(serialized));
+    ddsi_serdata_to_ser(serialized, 0, out.size(), out.data());
+    ddsi_serdata_unref(serialized);
+    return;
+  }
+#else
+  (void)descriptor;
+#endif
+  out.resize(ddsi_serdata_size(sd));
+  ddsi_serdata_to_ser(sd, 0, out.size(), out.data());
+}
+
 }  // namespace
 
 RawReader::RawReader(const Participant& participant, const msg::TopicInfo& topic, std::optional<Qos> qos)
     : topic_(topic),
       topic_entity_(create_topic(participant, topic.name, topic.type->descriptor)),
       reader_(check(dds_create_reader(participant.handle(), topic_entity_.handle(),
-                                      (qos ? *qos : profile_qos(topic.qos)).get(), nullptr),
+                                      (qos ? *qos : reader_qos(topic.qos)).get(), nullptr),
                     "dds_create_reader")) {}
 
 size_t RawReader::take(std::vector<RawSample>& out) {
@@ -59,8 +81,7 @@ size_t RawReader::take(std::vector<RawSample>& out) {
     for (int i = 0; i < n; ++i) {
       if (infos[i].valid_data) {
         RawSample s;
-        s.cdr.resize(ddsi_serdata_size(sds[i]));
-        ddsi_serdata_to_ser(sds[i], 0, s.cdr.size(), s.cdr.data());
+        copy_cdr(sds[i], topic_.type->descriptor, s.cdr);
         s.source_timestamp_ns = infos[i].source_timestamp;
         s.receive_time_ns = now;
         out.push_back(std::move(s));
@@ -78,13 +99,13 @@ RawWriter::RawWriter(const Participant& participant, const msg::TopicInfo& topic
     : topic_(topic),
       topic_entity_(create_topic(participant, topic.name, topic.type->descriptor)),
       writer_(check(dds_create_writer(participant.handle(), topic_entity_.handle(),
-                                      (qos ? *qos : profile_qos(topic.qos)).get(), nullptr),
+                                      (qos ? *qos : writer_qos(topic.qos)).get(), nullptr),
                     "dds_create_writer")),
       sertype_(probe_sertype(participant, topic_entity_.handle(), *topic.type)) {}
 
 RawWriter::~RawWriter() = default;
 
-void RawWriter::write(std::span<const uint8_t> cdr, int64_t source_timestamp_ns) {
+bool RawWriter::write(std::span<const uint8_t> cdr, int64_t source_timestamp_ns) {
   if (cdr.size() < 4) throw DdsError(DDS_RETCODE_BAD_PARAMETER, "raw write of a sample shorter than its CDR header");
   ddsrt_iovec_t iov;
   iov.iov_base = const_cast<uint8_t*>(cdr.data());
@@ -92,7 +113,7 @@ void RawWriter::write(std::span<const uint8_t> cdr, int64_t source_timestamp_ns)
   ddsi_serdata* sd = ddsi_serdata_from_ser_iov(sertype_, SDK_DATA, 1, &iov, cdr.size());
   if (!sd) throw DdsError(DDS_RETCODE_BAD_PARAMETER, "malformed CDR for " + std::string(topic_.type_name));
   sd->timestamp.v = source_timestamp_ns;
-  check(dds_forwardcdr(writer_.handle(), sd), "dds_forwardcdr");  // keeps our timestamp; consumes sd
+  return written(dds_forwardcdr(writer_.handle(), sd), "dds_forwardcdr");  // keeps our timestamp; consumes sd
 }
 
 bool RawWriter::wait_for_readers(uint32_t count, std::chrono::milliseconds timeout) const {

@@ -208,8 +208,10 @@ std::optional<ExitStatus> Subprocess::wait(std::chrono::milliseconds timeout) {
   auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
     if (reap(WNOHANG)) {
-      while (poll_output(std::chrono::milliseconds(0))) {
-      }
+      // What the child wrote is in the pipes now; a grandchild may keep them open, so read
+      // what is there instead of waiting for EOF.
+      if (out_fd_ >= 0) read_available(out_fd_);
+      if (err_fd_ >= 0) read_available(err_fd_);
       return status_;
     }
     auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());

@@ -1,4 +1,5 @@
 #include <humanav/runtime/component.hpp>
+#include <humanav/runtime/stop_signal.hpp>
 #include <humanav/topics.hpp>
 
 #include <CLI/CLI.hpp>
@@ -6,44 +7,11 @@
 
 #include <chrono>
 #include <csignal>
-#include <pthread.h>
 #include <thread>
 #include <unistd.h>
 
 namespace humanav::runtime {
 namespace {
-
-constexpr int kWakeSignal = SIGUSR2;
-
-// Blocks the stop signals in every thread (Cyclone's included, which start later) and
-// turns them into loop.stop() on a dedicated thread: nothing async-signal-unsafe runs in a handler.
-class SignalStopper {
- public:
-  SignalStopper() {
-    sigemptyset(&set_);
-    sigaddset(&set_, SIGINT);
-    sigaddset(&set_, SIGTERM);
-    sigaddset(&set_, kWakeSignal);
-    pthread_sigmask(SIG_BLOCK, &set_, nullptr);
-  }
-  void start(std::function<void()> on_stop) {
-    thread_ = std::thread([this, on_stop = std::move(on_stop)] {
-      int sig = 0;
-      sigwait(&set_, &sig);
-      if (sig != kWakeSignal) on_stop();
-    });
-  }
-  ~SignalStopper() {
-    if (thread_.joinable()) {
-      pthread_kill(thread_.native_handle(), kWakeSignal);
-      thread_.join();
-    }
-  }
-
- private:
-  sigset_t set_;
-  std::thread thread_;
-};
 
 std::string host_name() {
   char buf[256] = {};
@@ -126,7 +94,7 @@ void Component::run() {
 }
 
 int run_component(int argc, char** argv, const std::string& name, const std::function<void(Component&)>& setup) {
-  SignalStopper signals;
+  StopSignal signals;  // first: every thread started later inherits the blocked signals
   ComponentOptions options;
   options.name = name;
   if (const char* d = std::getenv("HUMANAV_DOMAIN")) options.domain = std::atoi(d);

@@ -35,9 +35,18 @@ class Qos {
   dds_qos_t* qos_;
 };
 
-/// Profile QoS for readers and writers. `depth` overrides the history depth (keep last N).
-/// sensor: best effort, volatile, keep last 1; command: reliable, volatile, keep last 16;
-/// latched: reliable, transient local, keep last 1.
-Qos profile_qos(msg::QosProfile profile, std::optional<int32_t> depth = std::nullopt);
+/// Reader QoS of a profile; `depth` overrides the history depth (keep last N).
+///   sensor   best effort, volatile, keep last 1
+///   command  reliable, volatile, keep last 64
+///   latched  reliable, transient local, keep last 1
+Qos reader_qos(msg::QosProfile profile, std::optional<int32_t> depth = std::nullopt);
+
+/// Writer QoS of a profile. Reliability, durability and depth as the reader's, except that
+/// command writers keep all unacknowledged samples (up to kCommandWriterMaxSamples, then
+/// write() waits up to 1 s): a keep-last writer would discard samples a slow reader has not
+/// acknowledged yet, and on a command topic every sample counts.
+Qos writer_qos(msg::QosProfile profile);
+
+constexpr int32_t kCommandWriterMaxSamples = 128;
 
 }  // namespace humanav::dds

@@ -46,8 +46,9 @@ class RawWriter {
   RawWriter(const RawWriter&) = delete;
   RawWriter& operator=(const RawWriter&) = delete;
 
-  /// Publishes serialized bytes (with encapsulation header) with the given source timestamp.
-  void write(std::span<const uint8_t> cdr, int64_t source_timestamp_ns);
+  /// Publishes serialized bytes (with encapsulation header) with the given source timestamp;
+  /// false when a reliable writer stayed blocked (see Writer::write).
+  bool write(std::span<const uint8_t> cdr, int64_t source_timestamp_ns);
   bool wait_for_readers(uint32_t count, std::chrono::milliseconds timeout) const;
   dds_entity_t handle() const { return writer_.handle(); }
   const msg::TopicInfo& topic() const { return topic_; }

@@ -31,7 +31,7 @@ class Reader {
       : name_(spec.name),
         topic_(create_topic(participant, spec.name, msg::TypeSupport<T>::descriptor())),
         reader_(check(dds_create_reader(participant.handle(), topic_.handle(),
-                                        (qos ? *qos : profile_qos(spec.qos)).get(), nullptr),
+                                        (qos ? *qos : reader_qos(spec.qos)).get(), nullptr),
                       "dds_create_reader")) {}
 
   /// Takes every available valid sample as an owned copy.

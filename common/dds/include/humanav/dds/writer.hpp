@@ -22,6 +22,13 @@ uint32_t matched_count(dds_entity_t endpoint, bool is_writer);
 /// Polls until `endpoint` has at least `count` matches or `timeout` passes.
 bool wait_for_matches(dds_entity_t endpoint, bool is_writer, uint32_t count, std::chrono::milliseconds timeout);
 
+/// false for DDS_RETCODE_TIMEOUT, true for success; throws DdsError otherwise.
+inline bool written(dds_return_t rc, const char* what) {
+  if (rc == DDS_RETCODE_TIMEOUT) return false;
+  check(rc, what);
+  return true;
+}
+
 template <msg::IdlType T>
 class Writer {
  public:
@@ -29,14 +36,16 @@ class Writer {
       : name_(spec.name),
         topic_(create_topic(participant, spec.name, msg::TypeSupport<T>::descriptor())),
         writer_(check(dds_create_writer(participant.handle(), topic_.handle(),
-                                        (qos ? *qos : profile_qos(spec.qos)).get(), nullptr),
+                                        (qos ? *qos : writer_qos(spec.qos)).get(), nullptr),
                       "dds_create_writer")) {}
 
-  /// Publishes with the current time as source timestamp.
-  void write(const T& sample) { check(dds_write(writer_.handle(), &sample), "dds_write"); }
+  /// Publishes with the current time as source timestamp. Returns false when a reliable
+  /// writer's history stayed full for the QoS' max blocking time (a reader far behind); other
+  /// failures throw DdsError.
+  bool write(const T& sample) { return written(dds_write(writer_.handle(), &sample), "dds_write"); }
   /// Publishes with an explicit source timestamp (ns), e.g. the sim time of the measurement.
-  void write(const T& sample, dds_time_t source_timestamp) {
-    check(dds_write_ts(writer_.handle(), &sample, source_timestamp), "dds_write_ts");
+  bool write(const T& sample, dds_time_t source_timestamp) {
+    return written(dds_write_ts(writer_.handle(), &sample, source_timestamp), "dds_write_ts");
   }
 
   uint32_t matched_readers() const { return matched_count(writer_.handle(), true); }

@@ -44,6 +44,8 @@ class Subprocess {
 
   pid_t pid() const { return pid_; }
   bool running();
+  /// How the child ended, once it has been reaped (by running(), wait() or stop()).
+  const std::optional<ExitStatus>& status() const { return status_; }
   /// Sends `sig` to the child (its whole process group when it has one).
   void signal(int sig);
   /// Reads output that is available within `timeout` and hands complete lines to `handler`

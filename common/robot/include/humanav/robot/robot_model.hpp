@@ -120,6 +120,9 @@ class RobotModel {
 
   Chain chain(const std::string& from_link, const std::string& to_link) const;
 
+  /// Replaces a joint's origin (the simulator's "true" robot moves its camera and marker mounts).
+  void set_joint_origin(int joint, const Pose3& origin) { joints_[joint].origin = origin; }
+
   /// Position of a joint given the configuration (mimic resolved), as scalar S.
   template <class S>
   S joint_position(int joint, const JointVector<S>& q) const;
