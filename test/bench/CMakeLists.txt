@@ -1,1 +1,11 @@
-# tests of bench
+# Benchmark executables run by ./humanav bench <name> (test/bench/bench_<name>.sh).
+
+# humanav_bench_dds: latency and throughput of common/dds next to ddsperf (bench_dds.sh).
+humanav_executable(humanav_bench_dds
+  SOURCES dds/main.cpp dds/roles.cpp dds/comparison.cpp dds/measurements.cpp dds/payloads.cpp
+  DEPS humanav_dds humanav_process CLI11::CLI11)
+# GCC 12 reports "literal" + std::string as overlapping memcpy (false positive, GCC bug 105329).
+target_compile_options(humanav_bench_dds PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+
+# The parsing and summarising of both sides' output, on recorded lines.
+humanav_test(test_bench_dds_measurements SOURCES dds/test_measurements.cpp dds/measurements.cpp LABELS unit)

@@ -16,7 +16,9 @@ StopSignal::StopSignal() {
   pthread_sigmask(SIG_BLOCK, &set_, nullptr);
 }
 
-StopSignal::~StopSignal() {
+StopSignal::~StopSignal() { finish(); }
+
+void StopSignal::finish() {
   if (thread_.joinable()) {
     pthread_kill(thread_.native_handle(), kWakeSignal);
     thread_.join();

@@ -18,6 +18,8 @@ class StopSignal {
 
   /// Calls `on_stop` (on the signal thread) when SIGINT or SIGTERM arrives; once.
   void start(std::function<void()> on_stop);
+  /// Ends the waiting thread; on_stop is not called after this returns (the destructor does it too).
+  void finish();
 
  private:
   sigset_t set_;
