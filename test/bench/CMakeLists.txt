@@ -3,7 +3,7 @@
 # humanav_bench_dds: latency and throughput of common/dds next to ddsperf (bench_dds.sh).
 humanav_executable(humanav_bench_dds
   SOURCES dds/main.cpp dds/roles.cpp dds/comparison.cpp dds/measurements.cpp dds/payloads.cpp
-  DEPS humanav_dds humanav_process CLI11::CLI11)
+  DEPS humanav_dds humanav_runtime humanav_process CLI11::CLI11)
 # GCC 12 reports "literal" + std::string as overlapping memcpy (false positive, GCC bug 105329).
 target_compile_options(humanav_bench_dds PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 

@@ -99,6 +99,37 @@ TEST_F(DdsTest, ReliableReaderDoesNotMatchBestEffortWriter) {
   EXPECT_EQ(reader.matched_writers(), 0u);
 }
 
+TEST_F(DdsTest, TakeIntoReusesTheCallersBuffers) {
+  dds::Writer<humanav_msg_Image> writer(a, topics::demo_test_pattern_reliable);
+  dds::Reader<humanav_msg_Image> reader(b, topics::demo_test_pattern_reliable);
+  ASSERT_TRUE(writer.wait_for_readers(1, 5s));
+  msg::Owned<humanav_msg_Image> sample;
+  msg::resize(sample->data, 10);  // too small: must grow, not truncate
+  dds_sample_info_t info;
+  const uint8_t* first_buffer = nullptr;
+  for (uint32_t i = 0; i < 3; ++i) {
+    writer.write(*make_image(i, i == 2 ? 500 : 1000));
+    auto deadline = std::chrono::steady_clock::now() + 5s;
+    bool got = false;
+    while (!(got = reader.take_into(sample, info)) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(2ms);
+    ASSERT_TRUE(got);
+    EXPECT_EQ(sample->header.seq, i);
+    ASSERT_EQ(sample->data._length, i == 2 ? 500u : 1000u);
+    EXPECT_EQ(sample->data._buffer[499], static_cast<uint8_t>(499 * 31 + i));
+    if (i == 0) first_buffer = sample->data._buffer;
+    else EXPECT_EQ(sample->data._buffer, first_buffer) << "a large enough buffer is reused";
+  }
+  int each = 0;
+  writer.write(*make_image(7, 64));
+  auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (each == 0 && std::chrono::steady_clock::now() < deadline) {
+    reader.take_each([&](const humanav_msg_Image& img, const dds_sample_info_t&) { each += img.header.seq == 7; });
+    std::this_thread::sleep_for(2ms);
+  }
+  EXPECT_EQ(each, 1);
+}
+
 TEST_F(DdsTest, RawWriterAndReaderCarryExactCdr) {
   const auto& topic = *topics::find("demo/test_pattern_reliable");
   dds::Writer<humanav_msg_Image> typed_writer(a, topics::demo_test_pattern_reliable);

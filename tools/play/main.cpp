@@ -3,6 +3,7 @@
 // See docs/recording.md. Exit codes: 0 played (a damaged file as far as readable), 1 runtime
 // failure, 2 bad options.
 #include <humanav/mcap/cli/progress_line.hpp>
+#include <humanav/runtime/allocator.hpp>
 #include <humanav/runtime/stop_signal.hpp>
 #include <humanav/mcap/cli/text.hpp>
 #include <humanav/play/player.hpp>
@@ -112,6 +113,7 @@ int play_main(CommandLine& c, humanav::runtime::StopSignal& signals) {
 
 int main(int argc, char** argv) {
   humanav::runtime::StopSignal signals;  // before any thread starts, so that all of them block SIGINT/SIGTERM
+  humanav::runtime::keep_freed_memory_for_large_messages();
   CommandLine c;
   if (const char* d = std::getenv("HUMANAV_DOMAIN")) c.domain = std::atoi(d);
   if (const char* d = std::getenv("HUMANAV_DDS_CONFIG")) c.dds_config = d;

@@ -2,6 +2,7 @@
 //   humanav_record -o run.mcap [--topics a,b] [--exclude c] [--duration 60] [--compression zstd]
 // See docs/recording.md. Exit codes: 0 recorded, 1 runtime failure, 2 bad options.
 #include <humanav/mcap/cli/progress_line.hpp>
+#include <humanav/runtime/allocator.hpp>
 #include <humanav/runtime/stop_signal.hpp>
 #include <humanav/mcap/cli/text.hpp>
 #include <humanav/record/recorder.hpp>
@@ -141,6 +142,7 @@ int record_main(const CommandLine& c, humanav::runtime::StopSignal& signals) {
 
 int main(int argc, char** argv) {
   humanav::runtime::StopSignal signals;  // before any thread starts, so that all of them block SIGINT/SIGTERM
+  humanav::runtime::keep_freed_memory_for_large_messages();
   CommandLine c;
   if (const char* d = std::getenv("HUMANAV_DOMAIN")) c.domain = std::atoi(d);
   if (const char* d = std::getenv("HUMANAV_DDS_CONFIG")) c.dds_config = d;

@@ -1,3 +1,4 @@
+#include <humanav/runtime/allocator.hpp>
 #include <humanav/runtime/component.hpp>
 #include <humanav/runtime/stop_signal.hpp>
 #include <humanav/topics.hpp>
@@ -95,6 +96,7 @@ void Component::run() {
 
 int run_component(int argc, char** argv, const std::string& name, const std::function<void(Component&)>& setup) {
   StopSignal signals;  // first: every thread started later inherits the blocked signals
+  keep_freed_memory_for_large_messages();
   ComponentOptions options;
   options.name = name;
   if (const char* d = std::getenv("HUMANAV_DOMAIN")) options.domain = std::atoi(d);

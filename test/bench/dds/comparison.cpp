@@ -124,7 +124,6 @@ class Comparison {
               "ready"};
     if (o_.batch) c.argv.push_back("--batch");
     if (o_.listener) c.argv.push_back("--listener");
-    if (o_.no_malloc_trim) c.argv.push_back("--no-malloc-trim");
     return c;
   }
   Command ddsperf(std::vector<std::string> mode, bool timed) const {
@@ -230,9 +229,8 @@ void print_table(std::ostream& out, const ComparisonOptions& o, const std::vecto
   out << "\nDDS: " << kPayloadBytes << "-byte payloads between two processes over loopback UDP\n"
       << "config " << o.config << ", domain " << o.domain << ", " << o.rounds << " rounds x " << fmt(o.seconds, 1)
       << " s per measurement, ours and ddsperf interleaved, medians over rounds\n";
-  if (o.batch || o.listener || o.no_malloc_trim)
-    out << "investigation settings of ours:" << (o.batch ? " --batch" : "") << (o.listener ? " --listener" : "")
-        << (o.no_malloc_trim ? " --no-malloc-trim" : "") << "\n";
+  if (o.batch || o.listener)
+    out << "investigation settings of ours:" << (o.batch ? " --batch" : "") << (o.listener ? " --listener" : "") << "\n";
   out << "\n";
   char line[256];
   auto row = [&](const std::string& what, const std::string& ours, const std::string& theirs, const std::string& ratio,
@@ -293,7 +291,6 @@ void write_json(const std::string& path, const ComparisonOptions& o, const std::
   j.string("config", o.config);
   j.boolean("ours_write_batching", o.batch);
   j.boolean("ours_listener_dispatch", o.listener);
-  j.boolean("ours_no_malloc_trim", o.no_malloc_trim);
   std::vector<double> ddsperf_latency, ddsperf_throughput;
   double worst_latency_ratio = 0, worst_throughput_ratio = 1e9;
   for (const auto& p : results) {

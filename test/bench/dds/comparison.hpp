@@ -18,7 +18,6 @@ struct ComparisonOptions {
   std::vector<std::string> payloads{"image", "point_cloud"};
   bool batch = false;       // our processes with dds_write_set_batch(true) as ddsperf
   bool listener = false;    // our processes dispatch on Cyclone's receive thread as ddsperf
-  bool no_malloc_trim = false;  // our processes keep freed sample buffers (mallopt)
 };
 
 /// Runs the comparison; returns 0 when every measurement produced numbers (targets missed or

@@ -45,8 +45,6 @@ int main(int argc, char** argv) {
   run->add_flag("--batch", comparison.batch, "our processes with write batching on, as ddsperf (investigation)");
   run->add_flag("--listener", comparison.listener,
                 "our processes take samples on Cyclone's receive thread, as ddsperf (investigation)");
-  run->add_flag("--no-malloc-trim", comparison.no_malloc_trim,
-                "our processes keep freed sample buffers instead of returning them to the kernel (investigation)");
 
   RoleOptions role;
   std::vector<CLI::App*> role_commands;
@@ -57,7 +55,6 @@ int main(int argc, char** argv) {
     cmd->add_option("--seconds", role.seconds, "run time")->capture_default_str();
     cmd->add_flag("--batch", role.batch, "dds_write_set_batch(true)");
     cmd->add_flag("--listener", role.listener, "take samples in a data-available listener");
-    cmd->add_flag("--no-malloc-trim", role.no_malloc_trim, "mallopt: keep freed memory in the process");
     role_commands.push_back(cmd);
   }
 

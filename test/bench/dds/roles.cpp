@@ -14,7 +14,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <malloc.h>
+#include <humanav/runtime/allocator.hpp>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -48,15 +48,6 @@ void print(const std::string& line) {
 }
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-// Every 921,600-byte sample allocates a buffer (the writer's serialized copy, the reader's
-// deserialized sequence) and frees it again. By default glibc hands the freed memory back to the
-// kernel, so the next sample page-faults it in again. --no-malloc-trim keeps it (investigation).
-void keep_freed_memory() {
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  mallopt(M_TOP_PAD, 16 << 20);
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-}
 
 // dds_write_set_batch changes only domains that exist, so it must follow the participant.
 dds::Participant join_domain(const RoleOptions& options) {
@@ -102,7 +93,7 @@ class ReceiveThreadDispatch {
  private:
   static void on_data_available(dds_entity_t, void* self) {
     auto* d = static_cast<ReceiveThreadDispatch*>(self);
-    d->reader_.take_loaned(d->fn_);
+    d->reader_.take_each(d->fn_);
   }
   dds::Reader<T>& reader_;
   Fn fn_;
@@ -267,7 +258,7 @@ int run_typed(const RoleOptions& options) {
 
 int run_role(const RoleOptions& options) {
   install_stop_handlers();
-  if (options.no_malloc_trim) keep_freed_memory();
+  runtime::keep_freed_memory_for_large_messages();  // as every component does (run_component)
   if (options.payload == "image") return run_typed<humanav_msg_Image>(options);
   if (options.payload == "point_cloud") return run_typed<humanav_msg_PointCloud>(options);
   throw std::invalid_argument("unknown payload '" + options.payload + "' (image, point_cloud)");

@@ -18,7 +18,6 @@ struct RoleOptions {
   double seconds = 5.0;   // ping, pub: how long to run; pong, sub: an upper bound (they are stopped)
   bool batch = false;     // dds_write_set_batch(true), as ddsperf does (investigation)
   bool listener = false;  // take samples on Cyclone's receive thread, as ddsperf does (investigation)
-  bool no_malloc_trim = false;  // keep freed sample buffers in the process (investigation)
 };
 
 /// Runs one role until done or SIGTERM/SIGINT; returns the exit code.

@@ -54,6 +54,33 @@ class Reader {
     }
   }
 
+  /// Takes one sample into `sample`, reusing its sequence and string buffers (Cyclone
+  /// deserialises into a preallocated sample, growing buffers only when they are too small).
+  /// Returns false when nothing was available; invalid samples (disposals) are skipped.
+  bool take_into(msg::Owned<T>& sample, dds_sample_info_t& info) {
+    for (;;) {
+      void* ptr = sample.get();
+      int n = check(dds_take(reader_.handle(), &ptr, &info, 1, 1), "dds_take");
+      if (n == 0) return false;
+      if (info.valid_data) return true;
+    }
+  }
+
+  /// Calls fn(const T&, const dds_sample_info_t&) for every available valid sample, each
+  /// deserialised into one buffer the reader keeps: no allocation per sample once the buffer
+  /// has grown to the stream's size (returning a loan frees its buffers, so a stream of images
+  /// taken with loans allocates and page-faults a megabyte per sample). Returns the count.
+  template <class Fn>
+  size_t take_each(Fn&& fn) {
+    size_t count = 0;
+    dds_sample_info_t info;
+    while (take_into(scratch_, info)) {
+      ++count;
+      fn(*scratch_, info);
+    }
+    return count;
+  }
+
   /// Calls fn(const T&, const dds_sample_info_t&) for every available valid sample without
   /// copying it out of the reader cache (loaned); returns the number of valid samples.
   template <class Fn>
@@ -87,6 +114,7 @@ class Reader {
   std::string name_;
   Entity topic_;
   Entity reader_;
+  msg::Owned<T> scratch_;  // take_each's reused sample
 };
 
 }  // namespace humanav::dds

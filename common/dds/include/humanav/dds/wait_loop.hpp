@@ -25,7 +25,7 @@ class WaitLoop {
   /// Calls fn(const T&, const dds_sample_info_t&) for every valid sample of `reader`.
   template <msg::IdlType T, class Fn>
   void on_data(Reader<T>& reader, Fn fn) {
-    attach(reader.handle(), [&reader, fn = std::move(fn)]() mutable { reader.take_loaned(fn); });
+    attach(reader.handle(), [&reader, fn = std::move(fn)]() mutable { reader.take_each(fn); });
   }
   /// Calls fn() when `entity` (a reader) has data; fn must take it.
   void attach(dds_entity_t reader, std::function<void()> fn);
