@@ -1,0 +1,23 @@
+# Whole-body self-calibration (thesis chapter 2): parameter set from the URDF, Ceres least
+# squares, posture pool and observability-based selection, checkerboard marker detection,
+# camera-only calibration and calibration YAML. lib/ is pure C++ (no DDS); the node comes later.
+find_package(Ceres REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
+
+humanav_library(humanav_calibration
+  SOURCES
+    lib/calibration_model.cpp
+    lib/optimizer.cpp
+    lib/pool.cpp
+    lib/observability.cpp
+    lib/selection.cpp
+    lib/marker_detector.cpp
+    lib/camera_calibration.cpp
+    lib/calibration_io.cpp
+  DEPS humanav_robot humanav_camera Ceres::ceres ${OpenCV_LIBS}
+  PRIVATE_DEPS yaml-cpp spdlog::spdlog)
+target_include_directories(humanav_calibration SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+# Camera-only mode; `./humanav calibrate-camera` runs it.
+humanav_executable(humanav_calibrate_camera SOURCES tools/calibrate_camera.cpp
+  DEPS humanav_calibration CLI11::CLI11 spdlog::spdlog)
