@@ -7,3 +7,5 @@ add_subdirectory(mcap)      # MCAP: @mcap/core validation, record/play round tri
 add_subdirectory(launch)    # launcher and the two-namespace test
 add_subdirectory(topic)     # topic tool and CDR decoding
 add_subdirectory(bench)     # benchmark executables (run by ./humanav bench)
+add_subdirectory(calibration)  # whole-body self-calibration (thesis chapter 2)
+add_subdirectory(sim)       # simulator: scenes, rendering, sensors, OctoMap export (label sim)

@@ -40,6 +40,6 @@ install(FILES ${IDL_FILES} ${IDL_DIR}/topics.yaml DESTINATION ${CMAKE_INSTALL_DA
 
 # Conversions IDL <-> Eigen / OpenCV (one place for them; PCL and OctoMap ones join when used).
 find_package(OpenCV REQUIRED COMPONENTS core)
-humanav_library(humanav_msg_conv SOURCES src/eigen.cpp src/opencv.cpp src/cloud.cpp
+humanav_library(humanav_msg_conv SOURCES src/eigen.cpp src/opencv.cpp src/cloud.cpp src/joints.cpp
   DEPS humanav_msgs humanav_geometry ${OpenCV_LIBS})
 target_include_directories(humanav_msg_conv PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -9,3 +9,6 @@ target_compile_options(humanav_bench_dds PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-r
 
 # The parsing and summarising of both sides' output, on recorded lines.
 humanav_test(test_bench_dds_measurements SOURCES dds/test_measurements.cpp dds/measurements.cpp LABELS unit)
+
+add_subdirectory(sim)       # humanav_bench_sim: rendering rate of the simulator (bench_sim.sh)
+add_subdirectory(walking)   # humanav_bench_walking_drift: odometry drift vs thesis 5.5.2

@@ -5,3 +5,11 @@ humanav_test(contract_runtime SOURCES runtime_contract.cpp DEPS humanav_contract
 add_dependencies(contract_test_pattern humanav_test_pattern_node)
 add_dependencies(contract_stream_monitor humanav_stream_monitor_node humanav_test_pattern_node)
 add_dependencies(contract_runtime humanav_test_pattern_node)
+humanav_test(contract_sim SOURCES sim_contract.cpp DEPS humanav_contract humanav_msg_conv LABELS "contract;sim" TIMEOUT 240)
+add_dependencies(contract_sim humanav_sim_node)
+
+# No component subscribes to ground truth: only the simulator (its producer), evaluation tools
+# and tests may use sim/* topics.
+add_test(NAME no_component_reads_ground_truth
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_ground_truth_readers.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(no_component_reads_ground_truth PROPERTIES LABELS contract)

@@ -50,6 +50,8 @@ void add_options(CLI::App& app, CommandLine& c) {
   app.add_option("--domain", c.domain, "DDS domain id (env HUMANAV_DOMAIN)")->check(CLI::Range(0, 232));
   app.add_option("--dds-config", c.dds_config, "Cyclone DDS XML config file (env HUMANAV_DDS_CONFIG)");
   app.add_flag("--no-progress", c.no_progress, "no progress line on stderr");
+  std::string name;  // humanav_launch passes every child its name; the recorder needs none
+  app.add_option("--name", name, "name in a deployment (accepted for humanav_launch)");
   app.add_flag("-f,--force", c.force, "overwrite the output file if it exists");
 }
 

@@ -33,8 +33,8 @@
     <inertial><origin xyz="0 0 0.05" rpy="0 0 0"/><mass value="0.6"/><inertia ixx="0.0006" ixy="0" ixz="0" iyy="0.0006" iyz="0" izz="0.0006"/></inertial>
     <visual name="Head_box0"><origin xyz="-0.007 0 0.057" rpy="0 0 0"/><geometry><box size="0.105 0.13 0.115"/></geometry><material name="white"/></visual>
     <collision name="Head_box0"><origin xyz="-0.007 0 0.057" rpy="0 0 0"/><geometry><box size="0.105 0.13 0.115"/></geometry></collision>
-    <visual name="Head_box1"><origin xyz="0.005 0 0.135" rpy="0 0 0"/><geometry><box size="0.035 0.18 0.035"/></geometry><material name="dark"/></visual>
-    <collision name="Head_box1"><origin xyz="0.005 0 0.135" rpy="0 0 0"/><geometry><box size="0.035 0.18 0.035"/></geometry></collision>
+    <visual name="Head_box1"><origin xyz="0.035 0 0.135" rpy="0 0 0"/><geometry><box size="0.035 0.18 0.035"/></geometry><material name="dark"/></visual>
+    <collision name="Head_box1"><origin xyz="0.035 0 0.135" rpy="0 0 0"/><geometry><box size="0.035 0.18 0.035"/></geometry></collision>
   </link>
   <joint name="CameraTop_joint" type="fixed">
     <parent link="Head"/><child link="CameraTop"/><origin xyz="0.05871 0 0.06364" rpy="0 0.0209 0"/>
@@ -57,7 +57,7 @@
   <link name="CameraBottom_optical">
   </link>
   <joint name="RgbdCamera_joint" type="fixed">
-    <parent link="Head"/><child link="RgbdCamera"/><origin xyz="0.025 0 0.135" rpy="0 0.5236 0"/>
+    <parent link="Head"/><child link="RgbdCamera"/><origin xyz="0.055 0 0.14" rpy="0 0.5236 0"/>
   </joint>
   <link name="RgbdCamera">
   </link>

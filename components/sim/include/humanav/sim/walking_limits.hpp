@@ -1,0 +1,73 @@
+#pragma once
+// What the walking controller accepts (thesis 5.4, shared/reference/nao.md): limits of each
+// footstep action, the order of special actions, velocity limits, and the foot-collision
+// clipping the Nao's controller applies to steps whose footprints would touch.
+//
+// Limits are stated for a LEFT swing foot relative to the right stance foot (y to the left,
+// "outward"); a right swing foot is checked mirrored: (x, -y, -theta).
+
+#include <humanav/sim/walking_types.hpp>
+
+#include <optional>
+#include <string>
+
+namespace humanav::sim {
+
+/// Admissible range of a step in the outward (left-swing) convention.
+struct StepRange {
+  double x_min, x_max;            // forward (m)
+  double y_min, y_max;            // outward lateral distance between the soles (m)
+  double theta_min, theta_max;    // outward rotation (rad); positive turns the toes away from the stance foot
+  double height_min, height_max;  // landing height relative to the stance sole (m)
+  bool mirror_theta = false;      // also accept -theta (the T-step turns either way)
+};
+
+/// The sole's footprint in the sole frame (URDF foot box: 0.16 x 0.088 m, centred 2 cm ahead).
+struct Footprint {
+  double length = 0.16, width = 0.088, center_x = 0.02;
+};
+
+struct ControllerLimits {
+  // The manufacturer controller: 8 cm forward, 4 cm back, 16 cm sideways, |theta| <= 0.5
+  // (covers the 12 reference steps of nao.md); the foot width is the minimal separation.
+  StepRange planar{-0.04, 0.08, 0.088, 0.16, -0.5, 0.5, 0.0, 0.0};
+  // T-step: the swing foot turned by 90 degrees (+-0.2 rad) next to the stance foot.
+  StepRange t_step{-0.04, 0.08, 0.088, 0.16, M_PI / 2 - 0.2, M_PI / 2 + 0.2, 0.0, 0.0, true};
+  // Step-over: a wide lateral step from the T posture over a bar up to 6 cm high and wide.
+  StepRange over{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2, 0.0, 0.0};
+  // Step-onto / step-down: height difference in [-7, 7] cm (thesis 5.4).
+  StepRange onto{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2, -0.07, 0.07};
+  StepRange down{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2, -0.07, 0.07};
+  double height_tolerance = 0.005;   // heights this small on level actions are treated as 0 (map noise)
+  // Velocity walking (Appendix B: up to 10 cm/s).
+  double max_speed = 0.10, max_backward_speed = 0.06, max_lateral_speed = 0.05, max_turn_rate = 0.4;
+  Footprint footprint;
+  double foot_clearance = 0.001;     // the clipping keeps the footprints this far apart (m)
+
+  const StepRange& range(FootstepAction a) const;
+};
+
+/// The step in the outward convention (mirrored for a right swing foot).
+geometry::Pose2 outward(const RelativeFootstep& step);
+
+/// Why `step` is outside the controller's limits, or nullopt if it is within them.
+/// `previous` is the action of the step before it (special actions need a T-step first).
+std::optional<std::string> step_limit_violation(const RelativeFootstep& step, std::optional<FootstepAction> previous,
+                                                const ControllerLimits& limits);
+
+/// Whether the swing footprint at `step` overlaps the stance footprint (grown by clearance).
+bool footprints_overlap(const RelativeFootstep& step, const ControllerLimits& limits);
+
+/// Foot-collision clipping: moves the swing foot outward until the footprints are apart.
+/// nullopt if that would leave the action's lateral range.
+std::optional<RelativeFootstep> clip_foot_collision(const RelativeFootstep& step, const ControllerLimits& limits);
+
+/// Clamps a velocity command to the controller's limits.
+WalkCommand clamp_velocity(const WalkCommand& command, const ControllerLimits& limits);
+
+/// The next planar step of a velocity walk with step period `step_duration`: the leading foot
+/// opens sideways / turns, the trailing one closes (like NAOqi's omnidirectional walk).
+RelativeFootstep velocity_step(const WalkCommand& velocity, Foot swing, double step_duration,
+                               double foot_separation, const ControllerLimits& limits);
+
+}  // namespace humanav::sim
