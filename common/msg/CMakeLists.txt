@@ -43,3 +43,14 @@ find_package(OpenCV REQUIRED COMPONENTS core)
 humanav_library(humanav_msg_conv SOURCES src/eigen.cpp src/opencv.cpp src/cloud.cpp src/joints.cpp
   DEPS humanav_msgs humanav_geometry ${OpenCV_LIBS})
 target_include_directories(humanav_msg_conv PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+# PCL and OctoMap conversions: separate libraries so that only their users pull them in.
+find_package(PCL 1.12 REQUIRED COMPONENTS common)
+humanav_library(humanav_msg_pcl SOURCES src/pcl.cpp DEPS humanav_msgs ${PCL_LIBRARIES})
+target_include_directories(humanav_msg_pcl PUBLIC ${PCL_INCLUDE_DIRS})
+find_package(octomap REQUIRED)
+humanav_library(humanav_msg_octomap SOURCES src/octomap.cpp DEPS humanav_msgs ${OCTOMAP_LIBRARIES})
+target_include_directories(humanav_msg_octomap PUBLIC ${OCTOMAP_INCLUDE_DIRS})
+
+# Robot-level conversions (calibration).
+humanav_library(humanav_msg_robot SOURCES src/calibration.cpp DEPS humanav_msg_conv humanav_robot)

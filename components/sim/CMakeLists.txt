@@ -20,6 +20,6 @@ target_sources(humanav_sim PRIVATE lib/scene_geometry.cpp lib/world_collision.cp
 
 # ---- The simulator (sensors on the sim clock) and its node ----
 target_sources(humanav_sim PRIVATE lib/simulator.cpp)
-humanav_library(humanav_sim_messages SOURCES lib/sim_messages.cpp DEPS humanav_sim humanav_msg_conv)
+humanav_library(humanav_sim_messages SOURCES lib/sim_messages.cpp DEPS humanav_sim humanav_msg_conv humanav_msg_robot)
 humanav_executable(humanav_sim_node SOURCES node.cpp DEPS humanav_sim_messages humanav_runtime)
 set_target_properties(humanav_sim_node PROPERTIES OUTPUT_NAME sim)

@@ -1,6 +1,7 @@
 // sim: the simulated Nao and its world. Speaks the topics a real robot driver would (images,
 // depth, joints, IMU, odometry, walk status; takes joint trajectories, footsteps and walk
 // commands) plus ground truth under sim/* for evaluation only. Stamps are sim time.
+#include <humanav/msg/calibration.hpp>
 #include <humanav/msg/cloud.hpp>
 #include <humanav/msg/eigen.hpp>
 #include <humanav/msg/opencv.hpp>
@@ -166,7 +167,9 @@ struct SimNode {
   }
 
   void publish_true_calibration() {
-    auto m = to_calibration_msg(simulator.true_calibration(), simulator.nominal_model().name(), simulator.now_ns());
+    msg::Owned<humanav_msg_Calibration> m;
+    stamp_header(m->header, simulator.now_ns(), "Head", 0);
+    msg::to_calibration_msg(simulator.true_calibration(), simulator.nominal_model(), {}, *m);
     true_calibration.write(*m, simulator.now_ns());
   }
 

@@ -12,3 +12,5 @@ target_link_libraries(test_robot_model PRIVATE ${orocos_kdl_LIBRARIES} ${KDL_PAR
 humanav_test(test_camera_model SOURCES test_camera_model.cpp DEPS humanav_camera LABELS unit)
 humanav_test(test_geometry SOURCES test_geometry.cpp DEPS humanav_geometry LABELS unit)
 humanav_test(test_msg_conversions SOURCES test_msg_conversions.cpp DEPS humanav_msg_conv LABELS unit)
+humanav_test(test_shared_perception SOURCES test_shared_perception.cpp
+  DEPS humanav_pointcloud humanav_msg_pcl humanav_msg_octomap humanav_msg_robot LABELS unit)

@@ -171,29 +171,4 @@ msg::Owned<humanav_msg_WalkStatus> to_walk_status_msg(const WalkStatus& s, int64
   return m;
 }
 
-msg::Owned<humanav_msg_Calibration> to_calibration_msg(const TrueCalibration& c, const std::string& robot_model,
-                                                      int64_t stamp_ns) {
-  msg::Owned<humanav_msg_Calibration> m;
-  stamp_header(m->header, stamp_ns, "Head", 0);
-  msg::assign(m->robot_model, robot_model);
-  msg::assign(m->camera, "CameraTop");
-  const auto& k = c.intrinsics;
-  m->intrinsics = {static_cast<uint32_t>(k.width), static_cast<uint32_t>(k.height), k.fx, k.fy, k.cx, k.cy, k.kappa};
-  m->camera_in_head = msg::to_transform_msg(c.camera_in_head);
-  auto offsets = msg::resize(m->joint_offsets, c.joint_offsets.size());
-  for (size_t i = 0; i < c.joint_offsets.size(); ++i) {
-    msg::assign(offsets[i].joint, c.joint_offsets[i].first);
-    offsets[i].offset = c.joint_offsets[i].second;
-  }
-  auto markers = msg::resize(m->markers, c.markers.size());
-  for (size_t i = 0; i < c.markers.size(); ++i) {
-    msg::assign(markers[i].end_effector, c.markers[i].end_effector);
-    msg::assign(markers[i].link, c.markers[i].link);
-    markers[i].position = msg::to_msg(c.markers[i].position);
-  }
-  m->rmse_px = 0.0;
-  m->state = humanav_msg_CALIBRATION_CALIBRATED;
-  return m;
-}
-
 }  // namespace humanav::sim::messages

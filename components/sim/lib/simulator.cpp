@@ -160,17 +160,17 @@ void Simulator::render_rgbd(int64_t stamp) {
   outputs_.rgbd = std::move(f);
 }
 
-TrueCalibration Simulator::true_calibration() const {
-  TrueCalibration c;
+robot::RobotCalibration Simulator::true_calibration() const {
+  robot::RobotCalibration c;
+  c.camera_link = "CameraTop";
   c.intrinsics = true_robot_.top_camera;
   const auto& model = true_robot_.model;
-  c.camera_in_head = model.joints()[model.joint_index("CameraTop_joint")].origin;
+  c.camera_in_parent = model.joints()[model.joint_index("CameraTop_joint")].origin;
   for (size_t v = 0; v < model.num_variables(); ++v)
-    c.joint_offsets.emplace_back(model.variable_name(static_cast<int>(v)), true_robot_.joint_offsets[v]);
+    c.joint_offsets[model.variable_name(static_cast<int>(v))] = true_robot_.joint_offsets[v];
   for (const auto& joint_name : marker_mount_joints()) {
     const auto& joint = model.joints()[model.joint_index(joint_name)];
-    c.markers.push_back({model.links()[joint.child_link].name, model.links()[joint.parent_link].name,
-                         joint.origin.translation()});
+    c.markers[model.links()[joint.child_link].name] = joint.origin.translation();
   }
   return c;
 }

@@ -28,7 +28,5 @@ msg::Owned<humanav_msg_Imu> to_imu_msg(const ImuSample& s);
 msg::Owned<humanav_msg_Odometry> to_odometry_msg(const OdometrySample& s);
 msg::Owned<humanav_msg_GroundTruth> to_ground_truth_msg(const GroundTruthSample& s, const robot::RobotModel& model);
 msg::Owned<humanav_msg_WalkStatus> to_walk_status_msg(const WalkStatus& s, int64_t stamp_ns);
-msg::Owned<humanav_msg_Calibration> to_calibration_msg(const TrueCalibration& c, const std::string& robot_model,
-                                                      int64_t stamp_ns);
 
 }  // namespace humanav::sim::messages

@@ -3,6 +3,7 @@
 // robot; cameras, depth camera, encoders, IMU and FK odometry measure it as the real sensors
 // would; ground truth is kept apart for evaluation. Pure C++ (the node publishes it over DDS).
 
+#include <humanav/robot/calibration.hpp>
 #include <humanav/robot/odometry.hpp>
 #include <humanav/sim/camera_sensor.hpp>
 #include <humanav/sim/depth_sensor.hpp>
@@ -94,19 +95,6 @@ struct GroundTruthSample {
   std::string last_event;
 };
 
-/// The true calibration parameters (for evaluation: sim/true_calibration).
-struct TrueCalibration {
-  camera::Intrinsics intrinsics;
-  geometry::Pose3 camera_in_head;                          // CameraTop link in the Head link
-  std::vector<std::pair<std::string, double>> joint_offsets;
-  struct Marker {
-    std::string end_effector;                              // marker link, e.g. l_hand_marker
-    std::string link;                                      // the link carrying it
-    Eigen::Vector3d position;                              // in that link
-  };
-  std::vector<Marker> markers;
-};
-
 /// Everything due after a step; the node publishes what is set.
 struct SimulatorOutputs {
   std::optional<CameraFrame> top_camera;
@@ -136,7 +124,9 @@ class Simulator {
   const Scene& scene() const { return scene_; }
   const robot::RobotModel& nominal_model() const { return nominal_; }
   const TrueRobot& true_robot() const { return true_robot_; }
-  TrueCalibration true_calibration() const;
+  /// The true calibration parameters (for evaluation: sim/true_calibration): every joint's
+  /// offset, the top camera's true intrinsics and mount in the Head, the true marker positions.
+  robot::RobotCalibration true_calibration() const;
   WalkingEngine& walking() { return *walking_; }
   Renderer& renderer() { return *renderer_; }
   const SimulatorOptions& options() const { return options_; }
