@@ -3,6 +3,7 @@
 // See docs/recording.md. Exit codes: 0 recorded, 1 runtime failure, 2 bad options.
 #include <humanav/mcap/cli/progress_line.hpp>
 #include <humanav/runtime/allocator.hpp>
+#include <humanav/runtime/environment.hpp>
 #include <humanav/runtime/stop_signal.hpp>
 #include <humanav/mcap/cli/text.hpp>
 #include <humanav/record/recorder.hpp>
@@ -146,8 +147,8 @@ int main(int argc, char** argv) {
   humanav::runtime::StopSignal signals;  // before any thread starts, so that all of them block SIGINT/SIGTERM
   humanav::runtime::keep_freed_memory_for_large_messages();
   CommandLine c;
-  if (const char* d = std::getenv("HUMANAV_DOMAIN")) c.domain = std::atoi(d);
-  if (const char* d = std::getenv("HUMANAV_DDS_CONFIG")) c.dds_config = d;
+  c.domain = humanav::runtime::domain_from_environment();
+  c.dds_config = humanav::runtime::dds_config_from_environment();
   CLI::App app{"humanav_record: records DDS topics of idl/topics.yaml into an MCAP file (docs/recording.md)"};
   add_options(app, c);
   try {

@@ -1,5 +1,6 @@
 #include <humanav/runtime/allocator.hpp>
 #include <humanav/runtime/component.hpp>
+#include <humanav/runtime/environment.hpp>
 #include <humanav/runtime/stop_signal.hpp>
 #include <humanav/topics.hpp>
 
@@ -99,8 +100,8 @@ int run_component(int argc, char** argv, const std::string& name, const std::fun
   keep_freed_memory_for_large_messages();
   ComponentOptions options;
   options.name = name;
-  if (const char* d = std::getenv("HUMANAV_DOMAIN")) options.domain = std::atoi(d);
-  if (const char* c = std::getenv("HUMANAV_DDS_CONFIG")) options.dds_config = c;
+  options.domain = domain_from_environment();
+  options.dds_config = dds_config_from_environment();
 
   CLI::App app{"humanav component " + name};
   app.add_option("--params", options.params_file, "YAML file with this component's parameters");

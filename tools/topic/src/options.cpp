@@ -1,4 +1,5 @@
 #include <humanav/topic/options.hpp>
+#include <humanav/runtime/environment.hpp>
 #include <humanav/topics.hpp>
 
 #include <algorithm>
@@ -40,8 +41,8 @@ std::string closest_topic(std::string_view name) {
 
 BusOptions BusOptions::from_environment() {
   BusOptions options;
-  if (const char* d = std::getenv("HUMANAV_DOMAIN"); d && *d) options.domain = std::atoi(d);
-  if (const char* c = std::getenv("HUMANAV_DDS_CONFIG")) options.dds_config = c;
+  options.domain = runtime::domain_from_environment(options.domain);
+  options.dds_config = runtime::dds_config_from_environment();
   return options;
 }
 
