@@ -1,6 +1,7 @@
 # Whole-body self-calibration (thesis chapter 2): parameter set from the URDF, Ceres least
 # squares, posture pool and observability-based selection, checkerboard marker detection,
-# camera-only calibration and calibration YAML. lib/ is pure C++ (no DDS); the node comes later.
+# camera-only calibration and calibration YAML, posture measurement. lib/ is pure C++ (no DDS);
+# node.cpp wires it to the robot.
 find_package(Ceres REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
 
@@ -14,6 +15,9 @@ humanav_library(humanav_calibration
     lib/marker_detector.cpp
     lib/camera_calibration.cpp
     lib/calibration_io.cpp
+    lib/robot_calibration.cpp
+    lib/posture_measurement.cpp
+    lib/evaluation.cpp
   DEPS humanav_robot humanav_camera Ceres::ceres ${OpenCV_LIBS}
   PRIVATE_DEPS yaml-cpp spdlog::spdlog)
 target_include_directories(humanav_calibration SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
@@ -21,3 +25,8 @@ target_include_directories(humanav_calibration SYSTEM PUBLIC ${OpenCV_INCLUDE_DI
 # Camera-only mode; `./humanav calibrate-camera` runs it.
 humanav_executable(humanav_calibrate_camera SOURCES tools/calibrate_camera.cpp
   DEPS humanav_calibration CLI11::CLI11 spdlog::spdlog)
+
+# The one-click calibration node (thesis ch. 2; parameters: calibration.yaml beside this file).
+humanav_executable(humanav_calibration_node SOURCES node.cpp
+  DEPS humanav_calibration humanav_msg_robot humanav_runtime)
+set_target_properties(humanav_calibration_node PROPERTIES OUTPUT_NAME calibration)

@@ -13,3 +13,4 @@ humanav_test(test_calibration_io SOURCES test_calibration_io.cpp DEPS humanav_ca
 add_executable(calibration_measure_selection measure_selection.cpp)
 target_link_libraries(calibration_measure_selection PRIVATE humanav_calibration CLI11::CLI11)
 set_target_properties(calibration_measure_selection PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test-bin)
+humanav_test(test_calibration_posture SOURCES test_posture_measurement.cpp DEPS humanav_calibration LABELS calibration)

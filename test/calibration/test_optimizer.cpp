@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <ctime>
 #include <random>
 
@@ -100,6 +102,47 @@ TEST(Optimizer, HuberResistsCorruptedMeasurementsWhereQuadraticDegrades) {
   EXPECT_LT(fixed_rmse, 0.01 * quadratic_rmse);
   EXPECT_LT(huber_rmse, 1.5 * clean_rmse);
   EXPECT_GT(quadratic_rmse, 5.0 * clean_rmse);
+}
+
+TEST(Optimizer, DropsTheGrossOutliersOfTheRobustSolveAndSaysWhy) {
+  const Scenario& s = scenario();
+  const auto& m = s.robot.model;
+  const auto clean = pick(s.observations, well_chosen_60());
+  auto corrupted = clean;
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 640.0), v(0.0, 480.0);
+  std::vector<int> bad;
+  for (int i = 3; i < 60; i += 6) bad.push_back(i), corrupted[i].pixel = {u(rng), v(rng)};
+
+  const CalibrationResult fit = calibrate(m, corrupted, s.robot.nominal);
+  std::vector<int> dropped;
+  for (const auto& k : fit.skipped) {
+    EXPECT_NE(k.reason.find("outlier: residual"), std::string::npos) << k.reason;
+    dropped.push_back(k.index);
+  }
+  std::sort(dropped.begin(), dropped.end());
+  EXPECT_EQ(dropped, bad) << "exactly the corrupted ones";
+  EXPECT_EQ(fit.used.size(), 50u);
+  const double clean_rmse = rmse_px(m, calibrate(m, clean, s.robot.nominal).parameters, s.validation);
+  EXPECT_LT(rmse_px(m, fit.parameters, s.validation), 1.2 * clean_rmse);
+
+  SolveOptions plain;   // (2.20/2.21) alone keeps every observation
+  plain.reject_outliers_sigmas = 0;
+  EXPECT_TRUE(calibrate(m, corrupted, s.robot.nominal, plain).skipped.empty());
+  EXPECT_TRUE(calibrate(m, clean, s.robot.nominal).skipped.empty()) << "no inlier is ever dropped";
+}
+
+TEST(Optimizer, RefusesWithoutObservationsCountingTheParametersAskedFor) {
+  const Scenario& s = scenario();
+  SolveOptions left_arm;
+  left_arm.parameters = ParameterSelection::only({"l_hand"});
+  try {
+    calibrate(s.robot.model, {}, s.robot.nominal, left_arm);
+    FAIL() << "calibrated without observations";
+  } catch (const InsufficientObservations& e) {
+    EXPECT_EQ(e.parameters(), 19) << "5 intrinsics, 6 camera, 3 marker, 5 offsets (HeadYaw + 4 arm joints)";
+    EXPECT_EQ(e.missing(), 10);
+  }
 }
 
 TEST(Optimizer, RefusesFewerThanHalfTheParameterCount) {

@@ -13,3 +13,8 @@ add_dependencies(contract_sim humanav_sim_node)
 add_test(NAME no_component_reads_ground_truth
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_ground_truth_readers.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(no_component_reads_ground_truth PROPERTIES LABELS contract)
+
+# The calibration node moving the simulated Nao (issue 4); reads sim/true_calibration to grade it.
+humanav_test(contract_calibration SOURCES calibration_contract.cpp
+  DEPS humanav_contract humanav_calibration humanav_msg_robot LABELS "contract;calibration" TIMEOUT 400)
+add_dependencies(contract_calibration humanav_calibration_node humanav_sim_node)

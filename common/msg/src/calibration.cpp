@@ -22,6 +22,35 @@ robot::RobotCalibration from_calibration_msg(const humanav_msg_Calibration& m) {
   return c;
 }
 
+robot::RobotCalibration calibration_for_model(const humanav_msg_Calibration& m, const robot::RobotModel& model) {
+  const std::string_view robot_model = view(m.robot_model);
+  if (robot_model != model.name())
+    throw std::invalid_argument("robot_model is '" + std::string(robot_model) + "', this robot is '" + model.name() + "'");
+  robot::RobotCalibration c = from_calibration_msg(m);
+  if (auto reason = robot::validate(model, c); !reason.empty()) throw std::invalid_argument(reason);
+  for (const auto& mk : view(m.markers)) {
+    const std::string marker(view(mk.end_effector));
+    const auto link = model.find_link(marker);
+    const int joint = link ? model.links()[*link].parent_joint : -1;
+    const std::string parent = joint >= 0 ? model.links()[model.joints()[joint].parent_link].name : "";
+    if (view(mk.link) != parent)
+      throw std::invalid_argument("marker '" + marker + "' is given in link '" + std::string(view(mk.link)) + "', " +
+                                  model.name() + " mounts it on '" + parent + "'");
+  }
+  return c;
+}
+
+CalibrationSummary calibration_summary(const humanav_msg_Calibration& m) {
+  CalibrationSummary s;
+  s.rmse_px = m.rmse_px;
+  s.num_observations = m.num_observations;
+  s.state = m.state;
+  for (const auto& name : view(m.covariance.parameter_names)) s.covariance_names.emplace_back(view(name));
+  const auto values = view(m.covariance.values);
+  s.covariance.assign(values.begin(), values.end());
+  return s;
+}
+
 void to_calibration_msg(const robot::RobotCalibration& c, const robot::RobotModel& model, const CalibrationSummary& s,
                         humanav_msg_Calibration& out) {
   assign(out.robot_model, model.name());

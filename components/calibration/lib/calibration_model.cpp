@@ -31,15 +31,15 @@ int required_link(const robot::RobotModel& robot, const std::string& name, const
   return *l;
 }
 
-Pose3 fixed_transform(const robot::RobotModel& robot, int from, int to, const std::string& what) {
+}  // namespace
+
+Pose3 rigid_transform(const robot::RobotModel& robot, int from, int to, const std::string& what) {
   robot::Chain chain(robot, from, to);
   if (has_movable_joint(robot, chain))
     throw std::invalid_argument(what + ": the path from " + robot.links()[from].name + " to " +
                                 robot.links()[to].name + " crosses a movable joint");
   return chain.transform<double>(robot, robot.zero_configuration());
 }
-
-}  // namespace
 
 CalibrationSetup CalibrationSetup::nao() {
   CalibrationSetup s;
@@ -58,10 +58,10 @@ CalibrationModel::CalibrationModel(robot::RobotModel robot, CalibrationSetup set
   if (setup_.end_effectors.empty()) throw std::invalid_argument("calibration setup has no end-effector markers");
   camera_link_ = required_link(robot_, setup_.camera_link, "camera");
   reference_link_ = rigid_parent_link(robot_, camera_link_);
-  nominal_camera_ = fixed_transform(robot_, reference_link_, camera_link_, "camera mount");
+  nominal_camera_ = rigid_transform(robot_, reference_link_, camera_link_, "camera mount");
   optical_in_camera_ = setup_.optical_link.empty()
                            ? camera::optical_from_link()
-                           : fixed_transform(robot_, camera_link_, required_link(robot_, setup_.optical_link, "optical"),
+                           : rigid_transform(robot_, camera_link_, required_link(robot_, setup_.optical_link, "optical"),
                                              "optical frame");
   optical_from_camera_ = optical_in_camera_.inverse();
   derive_chains();
@@ -80,7 +80,7 @@ void CalibrationModel::derive_chains() {
     e.chain_variables = e.chain.variables(robot_);
     if (e.chain_variables.empty())
       throw std::invalid_argument("marker " + spec.marker_link + " does not move relative to the camera");
-    Pose3 marker_in_eef = fixed_transform(robot_, e.eef_link, e.marker_link, "marker mount");
+    Pose3 marker_in_eef = rigid_transform(robot_, e.eef_link, e.marker_link, "marker mount");
     e.nominal_marker = marker_in_eef.translation();
     e.plate_normal = marker_in_eef.linear().col(2);
     end_effectors_.push_back(std::move(e));
@@ -164,35 +164,6 @@ CalibrationParameters nominal_parameters(const CalibrationModel& model, const ca
   for (const auto& e : model.end_effectors()) p.markers.push_back(e.nominal_marker);
   p.joint_offsets.assign(model.joints().size(), 0.0);
   return p;
-}
-
-JointVector<double> offsets_per_variable(const CalibrationModel& model, const CalibrationParameters& p) {
-  const auto& robot = model.robot();
-  JointVector<double> offsets = robot.zero_configuration();
-  for (size_t j = 0; j < model.joints().size(); ++j) offsets[model.joints()[j].variable] = p.joint_offsets.at(j);
-  for (size_t v = 0; v < robot.num_variables(); ++v) {
-    const auto& joint = robot.joints()[robot.variable_joints()[v]];
-    if (joint.mimic_master >= 0)
-      offsets[v] = joint.mimic_multiplier * offsets[robot.joints()[joint.mimic_master].variable];
-  }
-  return offsets;
-}
-
-robot::RobotModel calibrated_robot(const CalibrationModel& model, const CalibrationParameters& p) {
-  robot::RobotModel robot = model.robot();
-  auto reorigin = [&](int link, int rigid_parent, const Pose3& wanted_in_parent) {
-    int joint = robot.links()[link].parent_joint;
-    Pose3 parent_in_rigid = fixed_transform(robot, rigid_parent, robot.joints()[joint].parent_link, "mount");
-    robot.set_joint_origin(joint, parent_in_rigid.inverse() * wanted_in_parent);
-  };
-  reorigin(model.camera_link(), model.reference_link(), p.camera_in_reference);
-  for (size_t e = 0; e < model.end_effectors().size(); ++e) {
-    const auto& eef = model.end_effectors()[e];
-    Pose3 marker = fixed_transform(robot, eef.eef_link, eef.marker_link, "marker mount");
-    marker.translation() = p.markers.at(e);   // keeps the plate orientation
-    reorigin(eef.marker_link, eef.eef_link, marker);
-  }
-  return robot;
 }
 
 ParameterSelection ParameterSelection::only(std::vector<std::string> end_effectors) {

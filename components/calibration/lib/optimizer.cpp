@@ -88,6 +88,7 @@ std::vector<int> usable_observations(const CalibrationModel& model, const std::v
 /// chain's marker and joints cannot be estimated and stay at their initial values.
 ParameterSelection observed_selection(const CalibrationModel& model, const std::vector<Observation>& observations,
                                       const std::vector<int>& used, const ParameterSelection& selection) {
+  if (used.empty()) return selection;   // nothing to reduce: 2n >= L is checked on what was asked for
   std::vector<bool> seen(model.end_effectors().size(), false);
   for (int i : used) seen[observations[i].end_effector] = true;
   ParameterSelection s = selection;
@@ -204,14 +205,17 @@ bool covariance_of(ceres::Problem& problem, const std::vector<double*>& blocks, 
 
 /// The inliers' sigma per axis: median absolute residual component (MAD about 0, robust to up
 /// to half outliers), inflated by sqrt(2n / (2n - L)) for the fitted parameters.
-double adapted_huber_scale(const std::vector<Eigen::Vector2d>& residuals, int num_parameters, const SolveOptions& o) {
+double inlier_sigma(const std::vector<Eigen::Vector2d>& residuals, int num_parameters) {
   std::vector<double> components;
   for (const auto& r : residuals) components.insert(components.end(), {std::abs(r.x()), std::abs(r.y())});
   std::nth_element(components.begin(), components.begin() + components.size() / 2, components.end());
   const double m = static_cast<double>(components.size());
   const double dof = std::max(1.0, m - num_parameters);
-  const double sigma = 1.4826 * components[components.size() / 2] * std::sqrt(m / dof);
-  return std::clamp(sigma, o.min_huber_scale_px, o.max_huber_scale_px);
+  return 1.4826 * components[components.size() / 2] * std::sqrt(m / dof);
+}
+
+double adapted_huber_scale(const std::vector<Eigen::Vector2d>& residuals, int num_parameters, const SolveOptions& o) {
+  return std::clamp(inlier_sigma(residuals, num_parameters), o.min_huber_scale_px, o.max_huber_scale_px);
 }
 
 double rms_of(const std::vector<Eigen::Vector2d>& e) {
@@ -360,6 +364,34 @@ ceres::Solver::Summary solve(const CalibrationModel& model, const std::vector<Ob
   return summary;
 }
 
+/// SolveOptions::reject_outliers_sigmas: moves the gross outliers of a robust solve from
+/// result.used to result.skipped (if at least ceil(L/2) observations remain). True if any.
+bool reject_outliers(const CalibrationModel& model, const std::vector<Observation>& observations, int num_parameters,
+                     const SolveOptions& options, const CalibrationParameters& estimate, CalibrationResult& result) {
+  std::vector<Observation> used;
+  for (int i : result.used) used.push_back(observations[i]);
+  const auto e = residuals(model, estimate, used);
+  const double threshold =
+      std::max(options.reject_outliers_sigmas * inlier_sigma(e, num_parameters), options.min_reject_px);
+  std::vector<int> kept;
+  std::vector<SkippedObservation> rejected;
+  for (size_t k = 0; k < e.size(); ++k) {
+    if (e[k].norm() <= threshold) kept.push_back(result.used[k]);
+    else rejected.push_back({result.used[k], fmt::format("outlier: residual {:.1f} px > {:.2f} px after the robust solve",
+                                                         e[k].norm(), threshold)});
+  }
+  if (rejected.empty() || static_cast<int>(kept.size()) < required_observations(num_parameters)) return false;
+  std::vector<int> before(model.end_effectors().size(), 0), after(model.end_effectors().size(), 0);
+  for (int i : result.used) ++before[observations[i].end_effector];
+  for (int i : kept) ++after[observations[i].end_effector];
+  for (size_t c = 0; c < before.size(); ++c)
+    if (before[c] > 0 && after[c] == 0) return false;   // a chain's parameters would lose every observation
+  for (const auto& r : rejected) spdlog::info("calibration: observation {} dropped, {}", r.index, r.reason);
+  result.used = std::move(kept);
+  result.skipped.insert(result.skipped.end(), rejected.begin(), rejected.end());
+  return true;
+}
+
 }  // namespace
 
 CalibrationResult calibrate(const CalibrationModel& model, const std::vector<Observation>& observations,
@@ -370,7 +402,7 @@ CalibrationResult calibrate(const CalibrationModel& model, const std::vector<Obs
   const ParameterSelection selection = observed_selection(model, observations, result.used, options.parameters);
   const std::vector<int> active = active_parameters(model, selection);
   const int L = static_cast<int>(active.size());
-  const int n = static_cast<int>(result.used.size());
+  int n = static_cast<int>(result.used.size());
   if (n < required_observations(L)) throw InsufficientObservations(L, required_observations(L), n);
 
   std::vector<Observation> used;
@@ -379,7 +411,15 @@ CalibrationResult calibrate(const CalibrationModel& model, const std::vector<Obs
 
   ParameterBlocks blocks = ParameterBlocks::from(initial);
   BuiltProblem built = build_problem(model, observations, result.used, options, selection, blocks);
-  const ceres::Solver::Summary summary = solve(model, used, L, options, initial.intrinsics, built, blocks, result);
+  ceres::Solver::Summary summary = solve(model, used, L, options, initial.intrinsics, built, blocks, result);
+  if (built.huber && options.reject_outliers_sigmas > 0 &&
+      reject_outliers(model, observations, L, options, blocks.to_parameters(initial.intrinsics), result)) {
+    used.clear();
+    for (int i : result.used) used.push_back(observations[i]);
+    built = build_problem(model, observations, result.used, options, selection, blocks);
+    summary = solve(model, used, L, options, initial.intrinsics, built, blocks, result);
+    n = static_cast<int>(result.used.size());
+  }
 
   result.parameters = blocks.to_parameters(initial.intrinsics);
   result.residuals = residuals(model, result.parameters, used);

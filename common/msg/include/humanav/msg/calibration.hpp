@@ -22,6 +22,15 @@ struct CalibrationSummary {
 /// robot::validate()'s job.
 robot::RobotCalibration from_calibration_msg(const humanav_msg_Calibration& m);
 
+/// The calibration in a message checked against the robot it is applied to: from_calibration_msg()
+/// plus the message's robot_model must be `model`'s name, robot::validate() (joints, camera and
+/// marker links exist) and each marker's `link` must be its parent link in `model`. Throws
+/// std::invalid_argument naming the field, joint or link that does not fit.
+robot::RobotCalibration calibration_for_model(const humanav_msg_Calibration& m, const robot::RobotModel& model);
+
+/// The summary fields of a message (rmse, observations, state, covariance).
+CalibrationSummary calibration_summary(const humanav_msg_Calibration& m);
+
 /// Fills a Calibration message; each marker's `link` is its parent link in `model`.
 void to_calibration_msg(const robot::RobotCalibration& c, const robot::RobotModel& model, const CalibrationSummary& summary,
                         humanav_msg_Calibration& out);

@@ -143,13 +143,12 @@ struct CalibrationParameters {
 /// The manufacturer's model: zero offsets, URDF camera mount and marker positions.
 CalibrationParameters nominal_parameters(const CalibrationModel& model, const camera::Intrinsics& intrinsics);
 
-/// Offsets for every configuration variable (0 where none is estimated, mimic joints copy
-/// their master), so that q = q_hat + offsets (2.3).
-robot::JointVector<double> offsets_per_variable(const CalibrationModel& model, const CalibrationParameters& p);
+/// Pose of link `to` in link `from` when only fixed joints lie between them (a camera or marker
+/// mount); throws std::invalid_argument naming `what` when a movable joint does.
+Pose3 rigid_transform(const robot::RobotModel& robot, int from, int to, const std::string& what);
 
-/// A copy of the robot with the calibrated camera and marker mounts; use together with
-/// offsets_per_variable() for the joint readings.
-robot::RobotModel calibrated_robot(const CalibrationModel& model, const CalibrationParameters& p);
+// The robot as every component applies a calibration (camera and marker mounts, offsets per
+// variable) is robot::CalibratedRobot of to_robot_calibration() (robot_calibration.hpp).
 
 /// Which parts of theta are estimated; the rest is held at its initial value. Chains not
 /// listed contribute no parameters (their markers and their joints are excluded).

@@ -43,6 +43,15 @@ struct SolveOptions {
   bool adapt_huber_scale = true;
   double min_huber_scale_px = 0.25;
   double max_huber_scale_px = 10.0;
+  /// Huber only: after the robust solve, observations whose residual exceeds
+  /// max(reject_outliers_sigmas x sigma, min_reject_px) (sigma: the inliers' per-axis noise from
+  /// the MAD, as above) are dropped as false detections and theta is solved once more without
+  /// them. Huber bounds an outlier's pull to b but never removes it; 10 of 60 random pixels
+  /// each pulling with b still bias theta by about the noise (1.35x the clean validation RMSE in
+  /// the simulator benchmark, docs/calibration.md). 8 sigma: a Gaussian inlier never gets there.
+  /// 0: off, exactly (2.20)/(2.21).
+  double reject_outliers_sigmas = 8.0;
+  double min_reject_px = 1.0;
   ParameterSelection parameters;   // what is estimated (e.g. arms only); the rest stays fixed
   int max_iterations = 100;
   bool compute_covariance = true;
