@@ -9,7 +9,10 @@ add_subdirectory(topic)     # topic tool and CDR decoding
 add_subdirectory(bench)     # benchmark executables (run by ./humanav bench)
 add_subdirectory(calibration)  # whole-body self-calibration (thesis chapter 2)
 add_subdirectory(sim)       # simulator: scenes, rendering, sensors, OctoMap export (label sim)
+add_subdirectory(localization)  # Monte Carlo localization and map_server (thesis 4.2; label localization)
 # find_package(humanav) from a fresh install, in a project of its own.
 add_test(NAME downstream_find_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream/downstream_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(downstream_find_package PROPERTIES LABELS unit TIMEOUT 300)
+add_subdirectory(navigation)  # mapping, planner2d, navigator libraries (thesis 4.1, 4.3, 4.4; label navigation)
+add_subdirectory(scenario)    # navigation scenarios on the simulator (label scenario; full runs: ./humanav bench nav)

@@ -40,7 +40,7 @@ install(FILES ${IDL_FILES} ${IDL_DIR}/topics.yaml DESTINATION ${CMAKE_INSTALL_DA
 
 # Conversions IDL <-> Eigen / OpenCV (one place for them; PCL and OctoMap ones join when used).
 find_package(OpenCV REQUIRED COMPONENTS core)
-humanav_library(humanav_msg_conv SOURCES src/eigen.cpp src/opencv.cpp src/cloud.cpp src/joints.cpp
+humanav_library(humanav_msg_conv SOURCES src/eigen.cpp src/opencv.cpp src/cloud.cpp src/joints.cpp src/plan.cpp
   DEPS humanav_msgs humanav_geometry ${OpenCV_LIBS})
 target_include_directories(humanav_msg_conv PUBLIC ${OpenCV_INCLUDE_DIRS})
 
@@ -54,3 +54,6 @@ target_include_directories(humanav_msg_octomap PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 
 # Robot-level conversions (calibration).
 humanav_library(humanav_msg_robot SOURCES src/calibration.cpp DEPS humanav_msg_conv humanav_robot)
+
+# Projected 2D maps (OccupancyGrid <-> grid::Grid2D).
+humanav_library(humanav_msg_grid SOURCES src/grid.cpp DEPS humanav_msgs humanav_grid)

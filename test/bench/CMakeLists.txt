@@ -12,4 +12,6 @@ humanav_test(test_bench_dds_measurements SOURCES dds/test_measurements.cpp dds/m
 
 add_subdirectory(sim)       # humanav_bench_sim: rendering rate of the simulator (bench_sim.sh)
 add_subdirectory(walking)   # humanav_bench_walking_drift: odometry drift vs thesis 5.5.2
+add_subdirectory(nav)       # humanav_bench_nav_timing and the navigation scenarios (bench_nav.sh)
 add_subdirectory(calibration)   # humanav_bench_calibration: thesis 2.3 on a simulator database (bench_calibration.sh)
+add_subdirectory(localization)  # humanav_bench_localization: update time vs castRay, accuracy (bench_localization.sh)

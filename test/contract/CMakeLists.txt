@@ -18,3 +18,9 @@ set_tests_properties(no_component_reads_ground_truth PROPERTIES LABELS contract)
 humanav_test(contract_calibration SOURCES calibration_contract.cpp
   DEPS humanav_contract humanav_calibration humanav_msg_robot LABELS "contract;calibration" TIMEOUT 400)
 add_dependencies(contract_calibration humanav_calibration_node humanav_sim_node)
+
+# map_server (latched static map from a .bt export) and localization on the walking simulated
+# Nao (issue 5); reads sim/ground_truth to grade the estimate.
+humanav_test(contract_localization SOURCES localization_contract.cpp
+  DEPS humanav_contract humanav_msg_conv humanav_msg_octomap LABELS "contract;localization" TIMEOUT 300)
+add_dependencies(contract_localization humanav_localization_node humanav_map_server_node humanav_sim_node humanav_scene_to_octomap)

@@ -1,0 +1,43 @@
+#include <humanav/robot/map_pose.hpp>
+
+namespace humanav::robot {
+
+MapPoseTracker::MapPoseTracker(int64_t span_ns, int64_t tolerance_ns)
+    : odometry_(span_ns, tolerance_ns), estimates_(span_ns, tolerance_ns), corrections_(span_ns, tolerance_ns) {}
+
+bool MapPoseTracker::add_odometry(int64_t stamp_ns, const geometry::Pose3& torso_in_odom) {
+  return odometry_.add(stamp_ns, torso_in_odom);
+}
+
+bool MapPoseTracker::add_estimate(int64_t stamp_ns, const geometry::Pose3& torso_in_map) {
+  if (!estimates_.add(stamp_ns, torso_in_map)) return false;
+  if (auto odom = odometry_.at(stamp_ns)) corrections_.add(stamp_ns, torso_in_map * odom->inverse());
+  return true;
+}
+
+std::optional<geometry::Pose3> MapPoseTracker::correction_at(int64_t stamp_ns) const {
+  if (corrections_.empty()) return std::nullopt;
+  if (stamp_ns >= *corrections_.newest_stamp()) return *corrections_.newest();   // held after the newest estimate
+  return corrections_.at(stamp_ns);
+}
+
+std::optional<geometry::Pose3> MapPoseTracker::at(int64_t stamp_ns) const {
+  if (auto odom = odometry_.at(stamp_ns))
+    if (auto correction = correction_at(stamp_ns)) return *correction * *odom;
+  return estimates_.at(stamp_ns);
+}
+
+std::optional<std::pair<int64_t, geometry::Pose3>> MapPoseTracker::newest() const {
+  for (auto stamp : {odometry_.newest_stamp(), estimates_.newest_stamp()})
+    if (stamp)
+      if (auto pose = at(*stamp)) return std::make_pair(*stamp, *pose);
+  return std::nullopt;
+}
+
+void MapPoseTracker::clear() {
+  odometry_.clear();
+  estimates_.clear();
+  corrections_.clear();
+}
+
+}  // namespace humanav::robot
