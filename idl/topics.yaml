@@ -43,6 +43,7 @@ topics:
   - {name: nav/status,                  type: humanav::msg::NavigationStatus,  qos: command, producer: navigator}
   - {name: plan/path,                   type: humanav::msg::Path2D,            qos: command, producer: planner2d}
   - {name: plan/footsteps,              type: humanav::msg::FootstepPlan,      qos: command, producer: footstep_planner}
+  - {name: plan/footstep_goal,          type: humanav::msg::Goal,              qos: command, producer: navigator}
   # --- system ---
   - {name: system/health,               type: humanav::msg::Health,            qos: latched, producer: every component}
   - {name: diagnostics/stream_stats,    type: humanav::msg::StreamStats,       qos: command, producer: stream_monitor}

@@ -16,3 +16,6 @@ add_test(NAME downstream_find_package
 set_tests_properties(downstream_find_package PROPERTIES LABELS unit TIMEOUT 300)
 add_subdirectory(navigation)  # mapping, planner2d, navigator libraries (thesis 4.1, 4.3, 4.4; label navigation)
 add_subdirectory(scenario)    # navigation scenarios on the simulator (label scenario; full runs: ./humanav bench nav)
+add_subdirectory(footstep_planner)  # footstep planner: IHMs, checks, ARA*, heuristics (thesis 5.3-5.4; label unit)
+add_subdirectory(depth_odometry)  # depth odometry: combined views, GICP, fallback (thesis 5.1; label unit)
+add_subdirectory(heightmap)       # Kalman heightmap and its message (thesis 5.2; label unit)

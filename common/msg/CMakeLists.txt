@@ -57,3 +57,6 @@ humanav_library(humanav_msg_robot SOURCES src/calibration.cpp DEPS humanav_msg_c
 
 # Projected 2D maps (OccupancyGrid <-> grid::Grid2D).
 humanav_library(humanav_msg_grid SOURCES src/grid.cpp DEPS humanav_msgs humanav_grid)
+
+# Heightmaps (Heightmap <-> grid::HeightGrid, thesis 5.2).
+humanav_library(humanav_msg_heightmap SOURCES src/heightmap.cpp DEPS humanav_msgs humanav_grid)

@@ -14,4 +14,6 @@ add_subdirectory(sim)       # humanav_bench_sim: rendering rate of the simulator
 add_subdirectory(walking)   # humanav_bench_walking_drift: odometry drift vs thesis 5.5.2
 add_subdirectory(nav)       # humanav_bench_nav_timing and the navigation scenarios (bench_nav.sh)
 add_subdirectory(calibration)   # humanav_bench_calibration: thesis 2.3 on a simulator database (bench_calibration.sh)
+add_subdirectory(clutter_drift)   # humanav_bench_clutter_drift: depth odometry vs odometry on clutter_course (bench_clutter_drift.sh)
 add_subdirectory(localization)  # humanav_bench_localization: update time vs castRay, accuracy (bench_localization.sh)
+add_subdirectory(footsteps) # humanav_bench_footsteps: thesis Table 5.1 (bench_footsteps.sh)

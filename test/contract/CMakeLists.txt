@@ -24,3 +24,8 @@ add_dependencies(contract_calibration humanav_calibration_node humanav_sim_node)
 humanav_test(contract_localization SOURCES localization_contract.cpp
   DEPS humanav_contract humanav_msg_conv humanav_msg_octomap LABELS "contract;localization" TIMEOUT 300)
 add_dependencies(contract_localization humanav_localization_node humanav_map_server_node humanav_sim_node humanav_scene_to_octomap)
+
+# The footstep planner node (issue 6): plans on a heightmap, drops bad goals and heightmaps.
+humanav_test(contract_footstep_planner SOURCES footstep_planner_contract.cpp
+  DEPS humanav_contract humanav_msg_heightmap LABELS contract TIMEOUT 240)
+add_dependencies(contract_footstep_planner humanav_footstep_planner_node)

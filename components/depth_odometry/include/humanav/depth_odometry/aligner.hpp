@@ -1,0 +1,93 @@
+#pragma once
+// Generalized-ICP (Segal et al. 2009, PCL) between consecutive combined clouds (thesis 5.1):
+// the ground plane (4.2) is removed first because it dominates the scene and the alignment, the
+// rest is thinned on a voxel grid, and the covariances a cloud got as the source of one
+// alignment are reused when it is the target of the next (small_gicp's "reuse what you
+// computed"). PCL's GICP templates compile slowly: they live in aligner.cpp alone.
+
+#include <humanav/geometry/se3.hpp>
+#include <humanav/pointcloud/ground_plane.hpp>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <memory>
+#include <string>
+
+namespace humanav::depth_odometry {
+
+/// The floor near the stance sole: a window narrower than a 5 cm step, so that a step's tread
+/// in view is never taken for the floor (and removed in one cloud but not in the next).
+inline pointcloud::GroundPlaneOptions floor_near_stance() {
+  pointcloud::GroundPlaneOptions g;
+  g.height_window = 0.03;
+  return g;
+}
+
+struct AlignerOptions {
+  bool remove_ground = true;                 // thesis 5.1
+  pointcloud::GroundPlaneOptions ground = floor_near_stance();   // expected_height: the stance sole's, per cloud
+  double voxel_size = 0.02;                  // m; 0: every point
+  int k_correspondences = 20;                // neighbours per covariance (Segal et al.)
+  double max_correspondence_distance = 0.08; // m
+  int max_iterations = 40;
+  double transformation_epsilon = 1e-6;
+  double rotation_epsilon = 2e-4;
+  size_t min_points = 150;                   // fewer after filtering: not enough structure to align
+  // The result is judged by the overlap it produced, not by PCL's fitness score (the mean squared
+  // distance of all correspondences within max_correspondence_distance, which parts of the
+  // clouds that do not overlap inflate even when the alignment is right):
+  double inlier_distance = 0.02;             // m: an aligned source point this close to the target overlaps
+  double min_overlap = 0.3;                  // fraction of source points that must overlap
+  double max_inlier_rms = 0.014;             // m: RMS distance of the overlapping points
+};
+
+/// Why the options are unusable (empty when fine).
+std::string validate(const AlignerOptions& options);
+
+/// A cloud ready to be aligned: ground removed, thinned; it keeps its GICP covariances.
+struct PreparedCloud {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr points;
+  size_t input_points = 0, ground_points = 0;
+  bool ground_found = false;
+  std::shared_ptr<void> covariances;         // set once the cloud has been a GICP source
+};
+
+struct Alignment {
+  bool converged = false;
+  std::string failure;                       // why it is not usable (empty when converged and fit)
+  geometry::Pose3 transform = geometry::Pose3::Identity();   // maps source coordinates into the target's
+  double overlap = 0;                        // fraction of aligned source points within inlier_distance
+  double inlier_rms = 0;                     // m, their RMS distance
+  double seconds = 0;                        // thread CPU time of the alignment
+};
+
+class Aligner {
+ public:
+  explicit Aligner(const AlignerOptions& options = {});
+  ~Aligner();
+  Aligner(Aligner&&) noexcept;
+  Aligner& operator=(Aligner&&) noexcept;
+
+  /// Ground removal (floor near `floor_height`, z up) and thinning.
+  PreparedCloud prepare(const pcl::PointCloud<pcl::PointXYZ>& cloud, double floor_height) const;
+  /// Aligns `source` to `target` starting from `guess`; stores the source's covariances in it.
+  /// GICP runs on both clouds shifted by -centre (a point near the robot): rotations are then
+  /// about the robot, not about a distant origin where they couple with translation and make
+  /// the optimisation ill-conditioned. A shift leaves the covariances unchanged.
+  Alignment align(PreparedCloud& source, PreparedCloud& target, const geometry::Pose3& guess,
+                  const Eigen::Vector3d& centre = Eigen::Vector3d::Zero());
+
+  const AlignerOptions& options() const { return options_; }
+
+ private:
+  void measure_overlap(const pcl::PointCloud<pcl::PointXYZ>& aligned, Alignment& a) const;
+  struct Impl;
+  AlignerOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Thread CPU time in seconds (alignment and map update timings).
+double thread_seconds();
+
+}  // namespace humanav::depth_odometry

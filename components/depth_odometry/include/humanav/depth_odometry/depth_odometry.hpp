@@ -1,0 +1,79 @@
+#pragma once
+// Depth-camera odometry of thesis 5.1 without DDS: every combined cloud (two views of a stop,
+// view_collector.hpp) is aligned with GICP to the previous one, initialised from odometry:
+//   x_t = x_{t-1} (+) (x_hat_t (-) x_hat_{t-1})   (5.1, initial guess)
+// As a correction K = x x_hat^-1 (corrected odom frame <- odom frame): both clouds are in the
+// odom frame of the odometry, GICP finds R with  R C_t ~ C_{t-1}  starting at R = I (which is
+// exactly the odometry-propagated guess), and K_t = K_{t-1} R, x_t = K_t x_hat_t. An alignment
+// that fails (too few points, no convergence, a poor fit) or moves the pose by more than
+// max_jump_translation / max_jump_rotation away from the odometry-propagated guess is not
+// used: K_t = K_{t-1} (odometry for that step) and the step says why.
+
+#include <humanav/depth_odometry/aligner.hpp>
+#include <humanav/depth_odometry/view_collector.hpp>
+
+#include <optional>
+#include <string>
+
+namespace humanav::depth_odometry {
+
+struct DepthOdometryOptions {
+  ViewOptions views;
+  AlignerOptions aligner;
+  double max_jump_translation = 0.06;          // m: a correction beyond this is a GICP failure
+  double max_jump_rotation = 4.0 * M_PI / 180; // rad
+};
+
+/// Why the options are unusable (empty when fine).
+std::string validate(const DepthOdometryOptions& options);
+
+/// The outcome of one combined cloud.
+struct OdometryStep {
+  int64_t stamp_ns = 0;                          // the combined cloud's reference stamp
+  geometry::Pose3 odometry;                      // x_hat_t: torso in the odom frame per FK odometry
+  geometry::Pose3 estimate;                      // x_t: the corrected torso pose
+  geometry::Pose3 stance_sole;                   // the corrected stance sole
+  geometry::Pose3 correction;                    // K_t = x_t x_hat_t^-1
+  bool first = false;                            // the first cloud: x_0 = x_hat_0, nothing to align
+  bool aligned = false;                          // GICP was used
+  std::string fallback;                          // why odometry was used instead (empty: aligned or first)
+  Alignment alignment;
+  size_t points = 0, ground_points = 0, aligned_points = 0;
+  double prepare_seconds = 0;                    // ground removal and thinning
+};
+
+struct DepthCloudOutcome {
+  std::string error;                             // bad input: dropped
+  std::string not_used;                          // fine, but not (yet) a combined cloud
+  std::optional<OdometryStep> step;
+};
+
+class DepthOdometry {
+ public:
+  DepthOdometry(const robot::RobotModel& nominal, const DepthOdometryOptions& options = {});
+
+  void set_robot(const robot::CalibratedRobot& robot) { views_.set_robot(robot); }
+  std::string add_joints(int64_t stamp_ns, const Eigen::VectorXd& positions) { return views_.add_joints(stamp_ns, positions); }
+  std::string add_odometry(int64_t stamp_ns, const geometry::Pose3& torso, const geometry::Pose3& stance_sole) {
+    return views_.add_odometry(stamp_ns, torso, stance_sole);
+  }
+  void add_walk_status(int64_t stamp_ns, bool walking) { views_.add_walk_status(stamp_ns, walking); }
+  /// A depth cloud in camera frame `frame`; aligns when it completes a combined cloud.
+  DepthCloudOutcome add_cloud(int64_t stamp_ns, const std::string& frame, const pcl::PointCloud<pcl::PointXYZ>& cloud);
+  /// Aligns a combined cloud to the previous one (the thesis' step).
+  OdometryStep process(const CombinedCloud& cloud);
+
+  const geometry::Pose3& correction() const { return correction_; }
+  const DepthOdometryOptions& options() const { return options_; }
+
+ private:
+  std::string jump_too_large(const geometry::Pose3& guess, const geometry::Pose3& result) const;
+
+  DepthOdometryOptions options_;
+  ViewCollector views_;
+  Aligner aligner_;
+  std::optional<PreparedCloud> previous_;
+  geometry::Pose3 correction_ = geometry::Pose3::Identity();
+};
+
+}  // namespace humanav::depth_odometry

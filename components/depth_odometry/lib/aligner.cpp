@@ -1,0 +1,146 @@
+#include <humanav/depth_odometry/aligner.hpp>
+
+#include <pcl/filters/extract_indices.h>
+#include <pcl/common/transforms.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/registration/gicp.h>
+
+#include <cmath>
+#include <ctime>
+
+namespace humanav::depth_odometry {
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using Gicp = pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>;
+using Covariances = Gicp::MatricesVector;
+
+/// PCL's GICP, with access to the covariances it computed for the source.
+class ReusingGicp : public Gicp {
+ public:
+  Gicp::MatricesVectorPtr source_covariances() const { return input_covariances_; }
+};
+
+}  // namespace
+
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+std::string validate(const AlignerOptions& o) {
+  if (!(o.voxel_size >= 0) || o.voxel_size > 0.5) return "voxel_size must be in [0, 0.5] m";
+  if (o.k_correspondences < 5 || o.k_correspondences > 100) return "k_correspondences must be in [5, 100]";
+  if (!(o.max_correspondence_distance > 0)) return "max_correspondence_distance must be positive";
+  if (o.max_iterations < 1) return "max_iterations must be >= 1";
+  if (!(o.transformation_epsilon > 0) || !(o.rotation_epsilon > 0)) return "epsilons must be positive";
+  if (o.min_points < static_cast<size_t>(o.k_correspondences)) return "min_points must be >= k_correspondences";
+  if (!(o.inlier_distance > 0) || !(o.max_inlier_rms > 0)) return "inlier_distance and max_inlier_rms must be positive";
+  if (!(o.min_overlap >= 0) || o.min_overlap > 1) return "min_overlap must be in [0, 1]";
+  return "";
+}
+
+struct Aligner::Impl {
+  ReusingGicp gicp;
+};
+
+Aligner::Aligner(const AlignerOptions& options) : options_(options), impl_(std::make_unique<Impl>()) {
+  auto& g = impl_->gicp;
+  g.setCorrespondenceRandomness(options_.k_correspondences);
+  g.setMaxCorrespondenceDistance(options_.max_correspondence_distance);
+  g.setMaximumIterations(options_.max_iterations);
+  g.setTransformationEpsilon(options_.transformation_epsilon);
+  g.setRotationEpsilon(options_.rotation_epsilon);
+}
+
+Aligner::~Aligner() = default;
+Aligner::Aligner(Aligner&&) noexcept = default;
+Aligner& Aligner::operator=(Aligner&&) noexcept = default;
+
+PreparedCloud Aligner::prepare(const Cloud& cloud, double floor_height) const {
+  PreparedCloud p;
+  p.input_points = cloud.size();
+  Cloud::Ptr rest(new Cloud);
+  if (options_.remove_ground) {
+    // (thesis 5.1) "we filter out points belonging to the ground plane prior to applying GICP" (4.2).
+    pointcloud::GroundPlaneOptions ground = options_.ground;
+    ground.expected_height = floor_height;
+    const auto plane = pointcloud::find_ground_plane(cloud, ground);
+    p.ground_found = plane.found;
+    p.ground_points = plane.inliers.size();
+    const auto keep = pointcloud::non_ground_indices(cloud.size(), plane);
+    rest->reserve(keep.size());
+    for (int i : keep) rest->push_back(cloud[static_cast<size_t>(i)]);
+  } else {
+    *rest = cloud;
+  }
+  if (options_.voxel_size > 0 && !rest->empty()) {
+    pcl::VoxelGrid<pcl::PointXYZ> grid;
+    grid.setLeafSize(static_cast<float>(options_.voxel_size), static_cast<float>(options_.voxel_size),
+                     static_cast<float>(options_.voxel_size));
+    grid.setInputCloud(rest);
+    p.points.reset(new Cloud);
+    grid.filter(*p.points);
+  } else {
+    p.points = rest;
+  }
+  p.points->is_dense = true;
+  return p;
+}
+
+void Aligner::measure_overlap(const pcl::PointCloud<pcl::PointXYZ>& aligned, Alignment& a) const {
+  const auto tree = impl_->gicp.getSearchMethodTarget();
+  pcl::Indices index(1);
+  std::vector<float> squared(1);
+  size_t inliers = 0;
+  double sum = 0;
+  const double limit = options_.inlier_distance * options_.inlier_distance;
+  for (const auto& p : aligned) {
+    if (tree->nearestKSearch(p, 1, index, squared) < 1 || squared[0] > limit) continue;
+    ++inliers;
+    sum += squared[0];
+  }
+  a.overlap = aligned.empty() ? 0 : static_cast<double>(inliers) / static_cast<double>(aligned.size());
+  a.inlier_rms = inliers ? std::sqrt(sum / static_cast<double>(inliers)) : INFINITY;
+}
+
+Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geometry::Pose3& guess, const Eigen::Vector3d& centre) {
+  Alignment a;
+  const double t0 = thread_seconds();
+  if (source.points->size() < options_.min_points || target.points->size() < options_.min_points) {
+    a.failure = "too few points to align (" + std::to_string(source.points->size()) + " and " +
+                std::to_string(target.points->size()) + " after ground removal and thinning, need " +
+                std::to_string(options_.min_points) + ")";
+    a.seconds = thread_seconds() - t0;
+    return a;
+  }
+  auto& g = impl_->gicp;
+  const geometry::Pose3 to_local(Eigen::Translation3d(-centre));
+  Cloud::Ptr source_local(new Cloud), target_local(new Cloud);
+  pcl::transformPointCloud(*source.points, *source_local, Eigen::Affine3f(to_local.matrix().cast<float>()));
+  pcl::transformPointCloud(*target.points, *target_local, Eigen::Affine3f(to_local.matrix().cast<float>()));
+  g.setInputSource(source_local);
+  if (source.covariances) g.setSourceCovariances(std::static_pointer_cast<Covariances>(source.covariances));
+  g.setInputTarget(target_local);
+  if (target.covariances) g.setTargetCovariances(std::static_pointer_cast<Covariances>(target.covariances));
+  Cloud aligned;
+  g.align(aligned, (to_local * guess * to_local.inverse()).matrix().cast<float>());
+  a.converged = g.hasConverged();
+  a.transform = to_local.inverse() * geometry::Pose3(g.getFinalTransformation().cast<double>()) * to_local;
+  source.covariances = g.source_covariances();
+  measure_overlap(aligned, a);
+  a.seconds = thread_seconds() - t0;
+  if (!a.converged)
+    a.failure = "GICP did not converge";
+  else if (!a.transform.matrix().allFinite())
+    a.failure = "GICP returned a non-finite transform";
+  else if (a.overlap < options_.min_overlap || !(a.inlier_rms <= options_.max_inlier_rms))
+    a.failure = "GICP result does not fit: " + std::to_string(static_cast<int>(100 * a.overlap)) + " % of the points within " +
+                std::to_string(static_cast<int>(1000 * options_.inlier_distance)) + " mm of the previous cloud (need " +
+                std::to_string(static_cast<int>(100 * options_.min_overlap)) + " %), RMS " +
+                std::to_string(1000 * a.inlier_rms) + " mm";
+  return a;
+}
+
+}  // namespace humanav::depth_odometry

@@ -1,0 +1,153 @@
+// depth_odometry: drift-corrected torso pose from GICP between combined depth clouds (thesis 5.1).
+// In:  rgbd/points, joints/state, odometry, control/walk_status, robot/calibration.
+// Out: depth_odometry/pose (Odometry, frame "odom", child "torso"): one sample per combined
+//      cloud, stamped with its reference stamp (the newer view's). Between samples a consumer
+//      carries the pose forward with odometry (robot::MapPoseTracker). docs/depth_odometry.md.
+#include <humanav/depth_odometry/depth_odometry.hpp>
+#include <humanav/depth_odometry/view_params.hpp>
+#include <humanav/msg/cloud.hpp>
+#include <humanav/msg/eigen.hpp>
+#include <humanav/msg/joints.hpp>
+#include <humanav/msg/pcl.hpp>
+#include <humanav/runtime/calibration_listener.hpp>
+#include <humanav/runtime/component.hpp>
+#include <humanav/topics.hpp>
+
+namespace {
+
+using humanav::runtime::Component;
+namespace dds = humanav::dds;
+namespace dodo = humanav::depth_odometry;
+namespace msg = humanav::msg;
+namespace topics = humanav::topics;
+
+dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
+  dodo::DepthOdometryOptions o;
+  o.views = dodo::read_view_options(p);
+  auto& a = o.aligner;
+  a.remove_ground = p.get("gicp.remove_ground", a.remove_ground, "remove the ground plane before GICP (thesis 5.1)");
+  a.voxel_size = p.get_in_range("gicp.voxel_size", a.voxel_size, 0.0, 0.5, "m, voxel grid thinning (0: none)");
+  a.k_correspondences = p.get_in_range("gicp.k_correspondences", a.k_correspondences, 5, 100, "neighbours per covariance");
+  a.max_correspondence_distance = p.get_in_range("gicp.max_correspondence_distance", a.max_correspondence_distance, 0.005, 1.0, "m");
+  a.max_iterations = p.get_in_range("gicp.max_iterations", a.max_iterations, 1, 500, "GICP iterations");
+  a.min_points = static_cast<size_t>(p.get_in_range("gicp.min_points", static_cast<int>(a.min_points), 20, 1000000,
+                                                    "fewer points after filtering: fall back to odometry"));
+  a.inlier_distance = p.get_in_range("gicp.inlier_distance", a.inlier_distance, 0.001, 0.5, "m, an aligned point this close overlaps");
+  a.min_overlap = p.get_in_range("gicp.min_overlap", a.min_overlap, 0.0, 1.0, "fraction of overlapping points, less: fall back to odometry");
+  a.max_inlier_rms = p.get_in_range("gicp.max_inlier_rms", a.max_inlier_rms, 0.0001, 0.5, "m, worse: fall back to odometry");
+  o.max_jump_translation = p.get_in_range("max_jump_translation", o.max_jump_translation, 0.001, 1.0,
+                                          "m, a larger correction falls back to odometry");
+  o.max_jump_rotation = M_PI / 180 * p.get_in_range("max_jump_rotation_deg", o.max_jump_rotation * 180 / M_PI, 0.01, 45.0,
+                                                    "deg, a larger correction falls back to odometry");
+  return o;
+}
+
+struct DepthOdometryNode {
+  explicit DepthOdometryNode(Component& c)
+      : component(c),
+        nominal(humanav::robot::RobotModel::nao()),
+        names(nominal.variable_names()),
+        estimator(nominal, checked(read_options(c.params()))),
+        calibration(c, nominal, [this](const humanav::robot::CalibratedRobot& r, const msg::CalibrationSummary&) { estimator.set_robot(r); }),
+        cloud(c.participant(), topics::rgbd_points),
+        odometry(c.participant(), topics::odometry, dds::reader_qos(msg::QosProfile::sensor, 64)),
+        joints(c.participant(), topics::joints_state, dds::reader_qos(msg::QosProfile::sensor, 64)),
+        walk_status(c.participant(), topics::control_walk_status),
+        pose_out(c.participant(), topics::depth_odometry_pose) {
+    auto& loop = c.loop();
+    loop.on_data(odometry, [this](const humanav_msg_Odometry& m, const dds_sample_info_t&) { on_odometry(m); });
+    loop.on_data(joints, [this](const humanav_msg_JointState& m, const dds_sample_info_t&) { on_joints(m); });
+    loop.on_data(walk_status, [this](const humanav_msg_WalkStatus& m, const dds_sample_info_t&) { on_walk_status(m); });
+    loop.on_data(cloud, [this](const humanav_msg_PointCloud& m, const dds_sample_info_t&) { on_cloud(m); });
+    const auto& v = estimator.options().views;
+    c.log().info("combining views at head yaw +-{:.1f} deg after {:.1f} s standing; GICP voxel {} m, ground removal {}",
+                 v.view_yaw * 180 / M_PI, v.settle_s, estimator.options().aligner.voxel_size,
+                 estimator.options().aligner.remove_ground ? "on" : "off");
+  }
+
+  static dodo::DepthOdometryOptions checked(dodo::DepthOdometryOptions o) {
+    if (auto why = dodo::validate(o); !why.empty()) throw humanav::runtime::ParamError("depth_odometry", why);
+    return o;
+  }
+
+  void on_odometry(const humanav_msg_Odometry& m) {
+    if (!msg::is_valid(m.pose) || !msg::is_valid(m.stance_foot_pose))
+      return component.reject(topics::odometry.name, "pose is not finite or its quaternion not unit");
+    if (auto why = estimator.add_odometry(m.header.stamp_ns, msg::to_pose3(m.pose), msg::to_pose3(m.stance_foot_pose)); !why.empty())
+      return component.reject(topics::odometry.name, why);
+    stance_foot = m.stance_foot;
+    component.count_in();
+  }
+
+  void on_joints(const humanav_msg_JointState& m) {
+    if (auto why = msg::read_joint_positions(m, names, q); !why.empty()) return component.reject(topics::joints_state.name, why);
+    if (auto why = estimator.add_joints(m.header.stamp_ns, q); !why.empty()) return component.reject(topics::joints_state.name, why);
+    component.count_in();
+  }
+
+  void on_walk_status(const humanav_msg_WalkStatus& m) {
+    estimator.add_walk_status(m.header.stamp_ns, m.state == humanav_msg_WALK_WALKING);
+    component.count_in();
+  }
+
+  void on_cloud(const humanav_msg_PointCloud& m) {
+    if (auto why = msg::validate_cloud(m); !why.empty()) return component.reject(topics::rgbd_points.name, why);
+    const auto points = msg::to_pcl(m);
+    auto out = estimator.add_cloud(m.header.stamp_ns, std::string(msg::view(m.header.frame_id)), *points);
+    if (!out.error.empty()) return component.reject(topics::rgbd_points.name, out.error);
+    component.count_in();
+    if (!out.step) {
+      if (out.not_used != last_not_used) component.log().debug("cloud not used: {}", out.not_used);
+      last_not_used = out.not_used;
+      return;
+    }
+    report(*out.step);
+    publish(*out.step);
+  }
+
+  void report(const dodo::OdometryStep& s) {
+    const auto p = s.estimate.translation();
+    if (s.first)
+      component.log().info("first combined cloud ({} points) anchors the corrected frame at ({:.3f}, {:.3f})", s.points, p.x(), p.y());
+    else if (!s.fallback.empty())
+      component.log().warn("alignment not used, odometry for this step: {}", s.fallback);
+    else
+      component.log().info("aligned {} points ({} ground removed) in {:.0f} ms, {:.0f} % overlap: torso ({:.3f}, {:.3f}) yaw {:.1f} deg",
+                           s.aligned_points, s.ground_points, 1e3 * (s.alignment.seconds + s.prepare_seconds), 100 * s.alignment.overlap,
+                           p.x(), p.y(), humanav::geometry::yaw_of(s.estimate) * 180 / M_PI);
+  }
+
+  void publish(const dodo::OdometryStep& s) {
+    msg::Owned<humanav_msg_Odometry> m;
+    m->header.stamp_ns = s.stamp_ns;
+    m->header.seq = seq++;
+    msg::assign(m->header.frame_id, "odom");
+    msg::assign(m->child_frame_id, "torso");
+    m->pose = msg::to_pose_msg(s.estimate);
+    m->stance_foot_pose = msg::to_pose_msg(s.stance_sole);
+    m->stance_foot = stance_foot;   // the robot stands: the odometry's current stance foot
+    pose_out.write(*m, s.stamp_ns);
+    component.count_out();
+  }
+
+  Component& component;
+  humanav::robot::RobotModel nominal;
+  std::vector<std::string> names;
+  Eigen::VectorXd q;
+  dodo::DepthOdometry estimator;
+  humanav::runtime::CalibrationListener calibration;
+  std::string last_not_used;
+  uint32_t seq = 0;
+  humanav_msg_Foot stance_foot = humanav_msg_FOOT_RIGHT;
+  dds::Reader<humanav_msg_PointCloud> cloud;
+  dds::Reader<humanav_msg_Odometry> odometry;
+  dds::Reader<humanav_msg_JointState> joints;
+  dds::Reader<humanav_msg_WalkStatus> walk_status;
+  dds::Writer<humanav_msg_Odometry> pose_out;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return humanav::runtime::run_component(argc, argv, "depth_odometry", [](Component& c) { c.emplace<DepthOdometryNode>(c); });
+}

@@ -1,0 +1,136 @@
+#pragma once
+// The Nao's footstep actions (thesis 5.4, shared/reference/nao.md) as the simulator's walking
+// engine executes them (docs/walking.md): 12 planar steps, the T-step, and step-over, step-onto
+// and step-down, each mirrored for the other stance foot - 16 actions per foot.
+//
+// Displacements are given in the engine's "outward" convention: a LEFT swing sole relative to the
+// RIGHT stance sole (y to the left, away from the stance foot). A right swing foot uses the mirror
+// image (x, -y, -theta) (thesis 5.4: "all motions also exist in a mirrored version").
+//
+// Step-over / onto / down start from the T posture (thesis 5.4, Fig. 5.4) and consist of two
+// engine steps: the LEAD foot (the one that is not turned) crosses the obstacle sideways from the
+// T foot, then the TRAIL foot (the T foot) follows and lands beside it. One planner action covers
+// both, so that the motion of each is fully determined by the state it starts from (the lead foot
+// starts where the T-step left it, the trail foot at the stance) and its inverse heightmap is
+// exact. Onto / down are parameterised by the height difference of the lead landing (eq. 5.4).
+
+#include <humanav/geometry/se3.hpp>
+#include <humanav/robot/odometry.hpp>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace humanav::footstep_planner {
+
+using geometry::Pose2;
+using robot::Foot;
+using robot::foot_name;
+using robot::other_foot;
+
+enum class ActionKind : uint8_t { planar, t_step, over, onto, down };
+const char* kind_name(ActionKind kind);
+inline bool is_macro(ActionKind k) { return k == ActionKind::over || k == ActionKind::onto || k == ActionKind::down; }
+/// Whether the action changes height (eq. 5.4 with a non-zero interval).
+inline bool changes_height(ActionKind k) { return k == ActionKind::onto || k == ActionKind::down; }
+
+/// What the robot's last action was. It fixes where the swing foot starts (the engine swings it
+/// on a straight line from its previous footprint to the new one, walking_gait.hpp) and which
+/// actions may follow (special actions start from the T posture). Part of the planner's state.
+enum class Context : uint8_t {
+  together,    // feet parallel side by side: standing, after a sideways step, or after a special action
+  forward,     // after a planar step with x >= 0 (not sideways): the swing foot is behind the stance foot
+  backward,    // after a planar step with x < 0: the swing foot is ahead of the stance foot
+  t_posture,   // after a T-step: only step-over / onto / down may follow
+};
+inline constexpr int kNumContexts = 4;
+const char* context_name(Context c);
+
+struct Action {
+  int index = 0;                 // 0..15, FootstepPlan.steps[].action_index
+  ActionKind kind = ActionKind::planar;
+  std::string name;
+  Pose2 step;                    // planar, T: swing sole relative to the stance sole (outward convention)
+  Pose2 lead;                    // special: lead sole relative to the T (stance) sole (outward convention)
+  Pose2 trail;                   // special: trail (T) sole relative to the lead sole (outward convention)
+  double dz_min = 0, dz_max = 0;   // eq. 5.4: admissible z(lead landing or landing) - z(stance) (m)
+  double duration = 0;           // execution time (s), walking engine timing; special: lead + trail
+  double lead_duration = 0;      // special: time of the lead step alone (s)
+};
+
+/// The controller's limits per action (docs/walking.md "Action set and controller limits", a copy
+/// of sim::ControllerLimits so that the planner needs no simulator; test_footstep_actions checks
+/// that the two agree).
+struct StepRange {
+  double x_min, x_max, y_min, y_max, theta_min, theta_max;
+  bool mirror_theta = false;     // T-step: |theta| within the range
+};
+struct EngineLimits {
+  StepRange planar{-0.04, 0.08, 0.088, 0.16, -0.5, 0.5};
+  StepRange t_step{-0.04, 0.08, 0.088, 0.16, M_PI / 2 - 0.2, M_PI / 2 + 0.2, true};
+  StepRange special{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2};   // over, onto, down
+  double special_height = 0.07;  // |height| of onto / down (thesis 5.4: [-7, 7] cm)
+  // Footprint of the URDF foot box in the sole frame (0.16 x 0.088 m, centred 2 cm ahead of the
+  // ankle) and the clearance the controller's foot-collision clipping keeps between the feet.
+  double foot_length = 0.16, foot_width = 0.088, foot_center_x = 0.02, foot_clearance = 0.001;
+
+  const StepRange& range(ActionKind k) const {
+    return k == ActionKind::planar ? planar : k == ActionKind::t_step ? t_step : special;
+  }
+};
+
+/// Timing of the engine's actions (sim::GaitParams), s.
+struct EngineTiming {
+  double planar = 0.55, t_step = 1.5, over = 4.0, onto = 3.0, down = 3.0;
+};
+
+/// `outward` (left swing relative to right stance) for a swing of `swing` foot.
+inline Pose2 mirrored_for(Foot swing, const Pose2& outward) {
+  return swing == Foot::left ? outward : Pose2{outward.x, -outward.y, -outward.theta};
+}
+
+/// Why the relative step `outward` (outward convention) is outside the controller's limits for
+/// action kind `kind`, or nullopt when the engine accepts it (without clipping it).
+std::optional<std::string> limit_violation(ActionKind kind, const Pose2& outward, const EngineLimits& limits);
+
+/// The same test without the explanation (the planner's inner loop).
+bool within_limits(ActionKind kind, const Pose2& outward, const EngineLimits& limits);
+
+/// Whether the two footprints (the stance at the origin, the swing at `outward`) overlap when
+/// grown by half the clearance each - the engine would then move the swing foot (clipping).
+bool footprints_overlap(const Pose2& outward, const EngineLimits& limits);
+
+class ActionSet {
+ public:
+  struct Options {
+    bool planar_only = false;        // just the 12 planar steps (the 2D planner of thesis 5.5.1)
+    double level_tolerance = 0.004;  // |dz| a level action accepts (m), see TerrainLimits
+    EngineTiming timing;
+  };
+  /// The 16 actions per foot of thesis 5.4 with the walking engine's limits and timing.
+  static ActionSet nao(const Options& options);
+  static ActionSet nao() { return nao(Options{}); }
+
+  const std::vector<Action>& actions() const { return actions_; }
+  const Action& operator[](int index) const { return actions_[index]; }
+  size_t size() const { return actions_.size(); }
+  bool planar_only() const { return planar_only_; }
+  /// Actions that may follow in `context` (indices into actions()).
+  const std::vector<int>& allowed(Context context) const { return allowed_[static_cast<int>(context)]; }
+  /// The context after executing an action.
+  static Context context_after(const Action& a);
+
+  /// The T-step and the index of the T-step (special actions need it to know where their lead
+  /// foot starts); nullopt for a planar-only set.
+  std::optional<int> t_step_index() const { return t_step_; }
+
+ private:
+  std::vector<Action> actions_;
+  std::array<std::vector<int>, kNumContexts> allowed_;
+  std::optional<int> t_step_;
+  bool planar_only_ = false;
+};
+
+}  // namespace humanav::footstep_planner

@@ -1,0 +1,112 @@
+#pragma once
+// 3D footstep planning among clutter (thesis 5.3): states (x, y, psi, stance foot) plus the
+// Context of the last action, the Nao action set (5.4), footprint checks (5.3.2, eq. 5.4),
+// whole-body collision checks with inverse heightmaps (5.3.3, eq. 5.5) and ARA* (5.3.4) with
+// the Euclidean or the Dijkstra heuristic.
+
+#include <humanav/footstep_planner/actions.hpp>
+#include <humanav/footstep_planner/heuristic.hpp>
+#include <humanav/footstep_planner/ihm.hpp>
+#include <humanav/footstep_planner/terrain.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace humanav::footstep_planner {
+
+struct PlannerOptions {
+  double cell = 0.01;               // m: the state grid of x and y
+  int angle_bins = 72;              // 5 deg orientation bins
+  double flatness = 0.008;          // max - min under a footprint (the engine tips beyond 1 cm)
+  double footprint_grow = 0.004;    // m the footprint check looks beyond the sole
+  HeuristicKind heuristic = HeuristicKind::dijkstra;
+  double initial_epsilon = 8.0;     // ARA* suboptimality bound of the first search (thesis 5.5.1)
+  double time_limit = 5.0;          // s; <= 0: search until epsilon = 1 is done
+  double goal_position_tolerance = 0.05;  // m, robot centre
+  double goal_yaw_tolerance = 0.35;       // rad
+  bool stop_after_first = false;    // return the first solution (no improvement)
+  double dijkstra_cell = 0.02;      // m
+};
+
+enum class PlanStatus { found, no_path, timeout, map_invalid, start_invalid, goal_invalid };
+const char* status_name(PlanStatus s);
+
+/// A node of the search graph: the stance sole that just landed and its foot.
+struct FootState {
+  Pose2 sole;
+  Foot stance = Foot::right;
+  Context context = Context::together;
+  double z = 0;                 // z_s: where the engine set the sole down (top of its footprint)
+};
+
+/// One footstep to execute (two per step-over / onto / down: lead, then trail).
+struct PlannedStep {
+  Foot foot = Foot::left;       // the swing foot
+  Pose2 pose;                   // its sole once set down (map frame)
+  double z = 0;
+  ActionKind kind = ActionKind::planar;
+  int action_index = 0;
+  double height = 0;            // onto / down: landing minus stance height
+};
+
+/// One planner action executed from a state.
+struct Transition {
+  FootState from, to;
+  int action = 0;
+  std::vector<PlannedStep> steps;
+};
+
+struct Solution {
+  double time_s = 0, epsilon = 0, cost = 0;
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::no_path;
+  std::string reason;
+  std::vector<FootState> start_states;
+  std::vector<Transition> transitions;   // of the best plan
+  double cost = 0;                       // s of execution
+  double epsilon = 0;                    // bound of the returned plan
+  double first_solution_s = -1, planning_time_s = 0;
+  size_t expansions = 0;
+  std::vector<Solution> solutions;       // every improvement
+  bool ok() const { return status == PlanStatus::found; }
+  std::vector<PlannedStep> steps() const;
+};
+
+class FootstepPlanner {
+ public:
+  FootstepPlanner(ActionSet actions, const IhmSet& ihms, PlannerOptions options = {});
+
+  /// Plans from the robot standing with its centre at `start` to `goal` (map frame).
+  PlanResult plan(const TerrainMap& map, const Pose2& start, const Pose2& goal) const;
+
+  /// Why the plan is no longer executable on `map` (nullopt: still valid). A changed map
+  /// invalidates the plan only when one of its transitions fails the checks.
+  std::optional<std::string> check_plan(const TerrainMap& map, const PlanResult& plan) const;
+
+  /// Successor of `from` by action `index`, or nullopt (and `why` when given).
+  std::optional<Transition> successor(const TerrainMap& map, const TerrainIndex& summary, const FootState& from,
+                                      int index, std::string* why = nullptr) const;
+
+  const ActionSet& actions() const { return actions_; }
+  const PlannerOptions& options() const { return options_; }
+  PlannerOptions& options() { return options_; }
+  const HeuristicParams& heuristic_params() const { return heuristic_; }
+  /// Why the robot cannot stand with its centre at `centre` (nullopt: it can); `z` its height.
+  std::optional<std::string> standing_problem(const TerrainMap& map, const Pose2& centre, double* z = nullptr) const;
+  static Pose2 centre_of(const FootState& s);
+
+ private:
+  std::optional<Pose2> snap_within_limits(const Pose2& stance, Foot swing, const Pose2& nominal_outward,
+                                          ActionKind kind) const;
+
+  ActionSet actions_;
+  const IhmSet& ihms_;
+  PlannerOptions options_;
+  EngineLimits limits_;
+  HeuristicParams heuristic_;
+};
+
+}  // namespace humanav::footstep_planner

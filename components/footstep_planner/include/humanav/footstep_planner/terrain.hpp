@@ -1,0 +1,83 @@
+#pragma once
+// The heightmap the planner works on (thesis 5.2: one height per cell; NaN = unknown) and the
+// footprint checks of thesis 5.3.2.
+
+#include <humanav/footstep_planner/actions.hpp>
+#include <humanav/grid/height_grid.hpp>
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace humanav::footstep_planner {
+
+/// Row-major heights in the map frame, cell (0, 0) with its corner at (origin_x, origin_y).
+/// NaN = unknown; unknown cells are free (thesis 5.5: the planner plans into unknown areas).
+struct TerrainMap {
+  double resolution = 0.004;
+  int width = 0, height = 0;
+  double origin_x = 0, origin_y = 0;
+  std::vector<float> heights;
+
+  /// The heights of the shared heightmap (common/grid, built by the heightmap component).
+  static TerrainMap from(const grid::HeightGrid& g);
+  static TerrainMap flat(double size_x, double size_y, double resolution, double origin_x = 0, double origin_y = 0);
+  bool inside(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < width && iy < height; }
+  int cell_x(double x) const { return static_cast<int>(std::floor((x - origin_x) / resolution)); }
+  int cell_y(double y) const { return static_cast<int>(std::floor((y - origin_y) / resolution)); }
+  double centre_x(int ix) const { return origin_x + (ix + 0.5) * resolution; }
+  double centre_y(int iy) const { return origin_y + (iy + 0.5) * resolution; }
+  float& at(int ix, int iy) { return heights[static_cast<size_t>(iy) * width + ix]; }
+  float at(int ix, int iy) const { return heights[static_cast<size_t>(iy) * width + ix]; }
+  /// The height of the cell under (x, y); NaN when unknown or off the map.
+  float height_at(double x, double y) const;
+  bool contains(double x, double y) const { return inside(cell_x(x), cell_y(y)); }
+  double max_x() const { return origin_x + width * resolution; }
+  double max_y() const { return origin_y + height * resolution; }
+  /// Highest known height (-inf when nothing is known).
+  float max_known() const;
+  /// Fills an axis-aligned rectangle [x0, x1] x [y0, y1] with `z` (for tests and benchmarks).
+  void fill_box(double x0, double y0, double x1, double y1, float z);
+};
+
+/// Why the map is unusable (empty when fine): sizes, resolution, infinite heights, or negative,
+/// NaN or infinite variances of known cells. `variances` may be empty.
+std::string validate_terrain(const TerrainMap& map, const std::vector<float>& variances);
+
+
+/// What the map says about the ground under a foot placed at `sole` (map frame).
+struct FootprintSupport {
+  double top = 0;          // highest known height under the sole: where the engine sets the foot down
+  double bottom = 0;       // lowest known height
+  int known = 0;           // known cells under the footprint
+  bool flat(double tolerance) const { return known == 0 || top - bottom <= tolerance; }
+};
+
+/// Per-map summaries that make the checks cheap on flat ground: integral images of the known
+/// heights (an axis-aligned box with no relief is flat without looking at its cells) and the
+/// highest known height per tile (a body part above it cannot touch anything in the tile).
+class TerrainIndex {
+ public:
+  explicit TerrainIndex(const TerrainMap& map, int tile = 8);
+  /// Known-cell count, lowest and highest height in the cell box [x0, x1] x [y0, y1] when the box
+  /// has no relief (all known cells equal); nullopt when it has (or the box leaves the map).
+  std::optional<FootprintSupport> uniform_box(int x0, int y0, int x1, int y1) const;
+  /// Highest known height within `radius` of (x, y); -inf when none.
+  float top_near(double x, double y, double radius) const;
+
+ private:
+  const TerrainMap& map_;
+  int tile_, tiles_x_, tiles_y_;
+  std::vector<double> sum_, sum_sq_;
+  std::vector<int> count_;
+  std::vector<float> tile_top_;
+  size_t at(int x, int y) const { return static_cast<size_t>(y) * (map_.width + 1) + x; }
+};
+
+/// Heights under the foot box (EngineLimits::foot_*) grown by `grow` on each side.
+FootprintSupport footprint_support(const TerrainMap& map, const Pose2& sole, const EngineLimits& limits, double grow,
+                                   const TerrainIndex* index = nullptr);
+
+}  // namespace humanav::footstep_planner

@@ -1,0 +1,188 @@
+#include <humanav/footstep_planner/actions.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace humanav::footstep_planner {
+namespace {
+
+using Eigen::Vector2d;
+
+std::string cm(double metres) {
+  std::ostringstream s;
+  s.precision(3);
+  s << metres * 100 << " cm";
+  return s.str();
+}
+
+std::string rad(double r) {
+  std::ostringstream s;
+  s.precision(3);
+  s << r << " rad";
+  return s.str();
+}
+
+std::optional<std::string> outside(const char* what, double value, double lo, double hi, std::string (*unit)(double)) {
+  if (value >= lo - 1e-9 && value <= hi + 1e-9) return std::nullopt;
+  return std::string(what) + " " + unit(value) + " outside [" + unit(lo) + ", " + unit(hi) + "]";
+}
+
+std::array<Vector2d, 4> corners(const EngineLimits& l, const Pose2& at, double grow) {
+  const double hx = 0.5 * l.foot_length + grow, hy = 0.5 * l.foot_width + grow;
+  const double c = std::cos(at.theta), s = std::sin(at.theta);
+  const double local[4][2] = {{l.foot_center_x - hx, -hy}, {l.foot_center_x + hx, -hy},
+                              {l.foot_center_x + hx, hy}, {l.foot_center_x - hx, hy}};
+  std::array<Vector2d, 4> out;
+  for (int i = 0; i < 4; ++i)
+    out[i] = Vector2d(at.x + c * local[i][0] - s * local[i][1], at.y + s * local[i][0] + c * local[i][1]);
+  return out;
+}
+
+// The nao.md reference steps (swing relative to the right stance foot). Steps 5 and 6 overlap the
+// URDF's centred foot boxes; the controller would move them outward by 0.2 and 1.3 cm
+// (docs/walking.md, "Foot-collision clipping"), so the planner uses the clipped displacement:
+// what it plans is what the robot does.
+constexpr double kReferenceSteps[12][3] = {{0, .16, 0},      {.08, .09, 0},  {-.04, .09, 0},   {0, .12, 0},
+                                           {.05, .14, 0},    {.01, .132, -.5}, {.015, .113, .5}, {.04, .12, .3},
+                                           {-.03, .12, .5},  {.06, .12, 0},  {.04, .10, 0},    {-.02, .12, 0}};
+
+}  // namespace
+
+const char* kind_name(ActionKind kind) {
+  switch (kind) {
+    case ActionKind::planar: return "planar";
+    case ActionKind::t_step: return "T";
+    case ActionKind::over: return "step-over";
+    case ActionKind::onto: return "step-onto";
+    case ActionKind::down: return "step-down";
+  }
+  return "?";
+}
+
+const char* context_name(Context c) {
+  switch (c) {
+    case Context::together: return "together";
+    case Context::forward: return "forward";
+    case Context::backward: return "backward";
+    case Context::t_posture: return "T posture";
+  }
+  return "?";
+}
+
+bool footprints_overlap(const Pose2& outward, const EngineLimits& limits) {
+  const double half = 0.5 * limits.foot_clearance;
+  const auto a = corners(limits, {}, half), b = corners(limits, outward, half);
+  // Separating axis test of two convex quadrilaterals.
+  for (const auto* quad : {&a, &b})
+    for (int i = 0; i < 4; ++i) {
+      const Vector2d edge = (*quad)[(i + 1) % 4] - (*quad)[i];
+      const Vector2d axis(-edge.y(), edge.x());
+      double a_min = 1e9, a_max = -1e9, b_min = 1e9, b_max = -1e9;
+      for (const auto& p : a) a_min = std::min(a_min, axis.dot(p)), a_max = std::max(a_max, axis.dot(p));
+      for (const auto& p : b) b_min = std::min(b_min, axis.dot(p)), b_max = std::max(b_max, axis.dot(p));
+      if (a_max < b_min || b_max < a_min) return false;
+    }
+  return true;
+}
+
+std::optional<std::string> limit_violation(ActionKind kind, const Pose2& d, const EngineLimits& limits) {
+  const StepRange& r = limits.range(kind);
+  const std::string action = kind_name(kind);
+  if (auto v = outside("forward displacement", d.x, r.x_min, r.x_max, cm)) return action + " step: " + *v;
+  if (auto v = outside("lateral separation", d.y, r.y_min, r.y_max, cm)) return action + " step: " + *v;
+  const double theta = r.mirror_theta ? std::abs(d.theta) : d.theta;
+  if (auto v = outside(r.mirror_theta ? "|rotation|" : "rotation", theta, r.theta_min, r.theta_max, rad))
+    return action + " step: " + *v;
+  if (footprints_overlap(d, limits)) return action + " step: the footprints would overlap (the controller would clip it)";
+  return std::nullopt;
+}
+
+bool within_limits(ActionKind kind, const Pose2& d, const EngineLimits& limits) {
+  const StepRange& r = limits.range(kind);
+  const double theta = r.mirror_theta ? std::abs(d.theta) : d.theta, e = 1e-9;
+  if (d.x < r.x_min - e || d.x > r.x_max + e || d.y < r.y_min - e || d.y > r.y_max + e) return false;
+  if (theta < r.theta_min - e || theta > r.theta_max + e) return false;
+  return !footprints_overlap(d, limits);
+}
+
+Context ActionSet::context_after(const Action& a) {
+  switch (a.kind) {
+    // A sideways step leaves the feet parallel, as standing: the T-step that follows sweeps less
+    // far ahead than after a forward step (its IHM reaches 14 instead of 18 cm beyond the stance
+    // sole), which is what leaves room for a bar between it and the step-over's landing.
+    case ActionKind::planar:
+      if (a.step.x == 0 && a.step.theta == 0) return Context::together;
+      return a.step.x >= 0 ? Context::forward : Context::backward;
+    case ActionKind::t_step: return Context::t_posture;
+    default: return Context::together;
+  }
+}
+
+ActionSet ActionSet::nao(const Options& o) {
+  ActionSet set;
+  set.planar_only_ = o.planar_only;
+  const double level = o.level_tolerance;
+  for (int i = 0; i < 12; ++i) {
+    Action a;
+    a.index = i;
+    a.kind = ActionKind::planar;
+    a.name = "planar " + std::to_string(i);
+    a.step = {kReferenceSteps[i][0], kReferenceSteps[i][1], kReferenceSteps[i][2]};
+    a.dz_min = -level, a.dz_max = level;
+    a.duration = o.timing.planar;
+    set.actions_.push_back(a);
+  }
+  if (!o.planar_only) {
+    Action t;
+    t.index = 12;
+    t.kind = ActionKind::t_step;
+    t.name = "T-step";
+    // The swing foot turned by 90 degrees beside the stance toes (docs/walking.md, Step-over).
+    t.step = {0.03, 0.125, M_PI / 2};
+    t.dz_min = -level, t.dz_max = level;
+    t.duration = o.timing.t_step;
+    set.actions_.push_back(t);
+    set.t_step_ = 12;
+    // From the T posture the lead foot reaches 22 cm (over) or 20 cm (onto, down) sideways out of
+    // the T foot, i.e. forward in the direction the robot faced, and turns back to that heading;
+    // the trail foot lands beside it at the standing separation (docs/walking.md, test/sim).
+    const Pose2 trail{0, 0.095, 0};
+    struct Special {
+      ActionKind kind;
+      const char* name;
+      Pose2 lead;
+      double dz_min, dz_max, step_time;
+    };
+    const Special specials[] = {
+        {ActionKind::over, "step-over", {-0.11, 0.22, M_PI / 2}, -level, level, o.timing.over},
+        {ActionKind::onto, "step-onto", {-0.11, 0.20, M_PI / 2}, level, 0.07, o.timing.onto},
+        // 6 cm, not the thesis' 7: the simulated legs cannot reach 7 cm down from the T posture
+        // (the engine rejects it as unreachable at 41 % of the motion; tools/generate_ihms).
+        {ActionKind::down, "step-down", {-0.11, 0.20, M_PI / 2}, -0.06, -level, o.timing.down},
+    };
+    for (const auto& s : specials) {
+      Action a;
+      a.index = static_cast<int>(set.actions_.size());
+      a.kind = s.kind;
+      a.name = s.name;
+      a.lead = s.lead;
+      a.trail = trail;
+      a.dz_min = s.dz_min, a.dz_max = s.dz_max;
+      a.lead_duration = s.step_time;
+      a.duration = 2 * s.step_time;
+      set.actions_.push_back(a);
+    }
+  }
+  for (const auto& a : set.actions_) {
+    if (a.kind == ActionKind::planar || a.kind == ActionKind::t_step) {
+      for (Context c : {Context::together, Context::forward, Context::backward})
+        set.allowed_[static_cast<int>(c)].push_back(a.index);
+    } else {
+      set.allowed_[static_cast<int>(Context::t_posture)].push_back(a.index);
+    }
+  }
+  return set;
+}
+
+}  // namespace humanav::footstep_planner

@@ -1,0 +1,154 @@
+#include <humanav/footstep_planner/terrain.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace humanav::footstep_planner {
+
+TerrainMap TerrainMap::from(const grid::HeightGrid& g) {
+  TerrainMap m;
+  m.resolution = g.resolution;
+  m.width = g.width, m.height = g.height;
+  m.origin_x = g.origin_x, m.origin_y = g.origin_y;
+  m.heights = g.heights;
+  return m;
+}
+
+TerrainMap TerrainMap::flat(double size_x, double size_y, double resolution, double origin_x, double origin_y) {
+  TerrainMap m;
+  m.resolution = resolution;
+  m.width = static_cast<int>(std::lround(size_x / resolution));
+  m.height = static_cast<int>(std::lround(size_y / resolution));
+  m.origin_x = origin_x, m.origin_y = origin_y;
+  m.heights.assign(static_cast<size_t>(m.width) * m.height, 0.0f);
+  return m;
+}
+
+float TerrainMap::height_at(double x, double y) const {
+  const int ix = cell_x(x), iy = cell_y(y);
+  return inside(ix, iy) ? at(ix, iy) : std::numeric_limits<float>::quiet_NaN();
+}
+
+float TerrainMap::max_known() const {
+  float best = -std::numeric_limits<float>::infinity();
+  for (float h : heights)
+    if (std::isfinite(h)) best = std::max(best, h);
+  return best;
+}
+
+void TerrainMap::fill_box(double x0, double y0, double x1, double y1, float z) {
+  for (int iy = std::max(0, cell_y(y0)); iy <= std::min(height - 1, cell_y(y1)); ++iy)
+    for (int ix = std::max(0, cell_x(x0)); ix <= std::min(width - 1, cell_x(x1)); ++ix) {
+      const double cx = centre_x(ix), cy = centre_y(iy);
+      if (cx >= x0 && cx <= x1 && cy >= y0 && cy <= y1) at(ix, iy) = z;
+    }
+}
+
+std::string validate_terrain(const TerrainMap& map, const std::vector<float>& variances) {
+  std::ostringstream why;
+  if (!std::isfinite(map.resolution) || map.resolution <= 0) {
+    why << "resolution " << map.resolution << " is not a positive number";
+  } else if (map.width <= 0 || map.height <= 0) {
+    why << "empty grid " << map.width << " x " << map.height;
+  } else if (map.heights.size() != static_cast<size_t>(map.width) * map.height) {
+    why << map.heights.size() << " heights for " << map.width << " x " << map.height << " cells";
+  } else if (!variances.empty() && variances.size() != map.heights.size()) {
+    why << variances.size() << " variances for " << map.heights.size() << " heights";
+  } else if (!std::isfinite(map.origin_x) || !std::isfinite(map.origin_y)) {
+    why << "origin (" << map.origin_x << ", " << map.origin_y << ") is not finite";
+  } else {
+    for (size_t i = 0; i < map.heights.size(); ++i) {
+      const float h = map.heights[i];
+      if (std::isinf(h)) {
+        why << "cell " << i << " has an infinite height";
+        break;
+      }
+      if (!std::isnan(h) && !variances.empty() && !(std::isfinite(variances[i]) && variances[i] >= 0)) {
+        why << "cell " << i << " has height " << h << " but variance " << variances[i];
+        break;
+      }
+    }
+  }
+  return why.str();
+}
+
+TerrainIndex::TerrainIndex(const TerrainMap& map, int tile)
+    : map_(map), tile_(tile), tiles_x_((map.width + tile - 1) / tile), tiles_y_((map.height + tile - 1) / tile) {
+  const size_t n = static_cast<size_t>(map.width + 1) * (map.height + 1);
+  sum_.assign(n, 0.0), sum_sq_.assign(n, 0.0), count_.assign(n, 0);
+  tile_top_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, -std::numeric_limits<float>::infinity());
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < map.width; ++x) {
+      const float h = map.at(x, y);
+      const bool known = !std::isnan(h);
+      const double v = known ? h : 0.0;
+      sum_[at(x + 1, y + 1)] = v + sum_[at(x, y + 1)] + sum_[at(x + 1, y)] - sum_[at(x, y)];
+      sum_sq_[at(x + 1, y + 1)] = v * v + sum_sq_[at(x, y + 1)] + sum_sq_[at(x + 1, y)] - sum_sq_[at(x, y)];
+      count_[at(x + 1, y + 1)] = known + count_[at(x, y + 1)] + count_[at(x + 1, y)] - count_[at(x, y)];
+      if (known) {
+        float& t = tile_top_[static_cast<size_t>(y / tile) * tiles_x_ + x / tile];
+        t = std::max(t, h);
+      }
+    }
+}
+
+std::optional<FootprintSupport> TerrainIndex::uniform_box(int x0, int y0, int x1, int y1) const {
+  if (x0 < 0 || y0 < 0 || x1 >= map_.width || y1 >= map_.height || x1 < x0 || y1 < y0) return std::nullopt;
+  auto box = [&](const auto& v) { return v[at(x1 + 1, y1 + 1)] - v[at(x0, y1 + 1)] - v[at(x1 + 1, y0)] + v[at(x0, y0)]; };
+  const int n = box(count_);
+  FootprintSupport out;
+  out.known = n;
+  if (n == 0) {
+    out.top = out.bottom = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  const double mean = box(sum_) / n, var = box(sum_sq_) / n - mean * mean;
+  if (var > 1e-10 + 1e-9 * mean * mean) return std::nullopt;
+  out.top = out.bottom = mean;
+  return out;
+}
+
+float TerrainIndex::top_near(double x, double y, double radius) const {
+  const double t = tile_ * map_.resolution;
+  const int x0 = std::max(0, static_cast<int>(std::floor((x - radius - map_.origin_x) / t)));
+  const int x1 = std::min(tiles_x_ - 1, static_cast<int>(std::floor((x + radius - map_.origin_x) / t)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((y - radius - map_.origin_y) / t)));
+  const int y1 = std::min(tiles_y_ - 1, static_cast<int>(std::floor((y + radius - map_.origin_y) / t)));
+  float best = -std::numeric_limits<float>::infinity();
+  for (int ty = y0; ty <= y1; ++ty)
+    for (int tx = x0; tx <= x1; ++tx) best = std::max(best, tile_top_[static_cast<size_t>(ty) * tiles_x_ + tx]);
+  return best;
+}
+
+FootprintSupport footprint_support(const TerrainMap& map, const Pose2& sole, const EngineLimits& limits, double grow,
+                                   const TerrainIndex* index) {
+  const double hx = 0.5 * limits.foot_length + grow, hy = 0.5 * limits.foot_width + grow;
+  const double c = std::cos(sole.theta), s = std::sin(sole.theta);
+  const double cx = sole.x + c * limits.foot_center_x, cy = sole.y + s * limits.foot_center_x;
+  const double ex = std::abs(c) * hx + std::abs(s) * hy, ey = std::abs(s) * hx + std::abs(c) * hy;
+  FootprintSupport out;
+  out.top = -std::numeric_limits<double>::infinity();
+  out.bottom = std::numeric_limits<double>::infinity();
+  const int x0 = std::max(0, map.cell_x(cx - ex)), x1 = std::min(map.width - 1, map.cell_x(cx + ex));
+  const int y0 = std::max(0, map.cell_y(cy - ey)), y1 = std::min(map.height - 1, map.cell_y(cy + ey));
+  if (index)
+    if (auto uniform = index->uniform_box(map.cell_x(cx - ex), map.cell_y(cy - ey), map.cell_x(cx + ex), map.cell_y(cy + ey)))
+      return *uniform;   // no relief anywhere around the sole
+  for (int iy = y0; iy <= y1; ++iy) {
+    const double dy = map.centre_y(iy) - cy;
+    for (int ix = x0; ix <= x1; ++ix) {
+      const double dx = map.centre_x(ix) - cx;
+      if (std::abs(c * dx + s * dy) > hx || std::abs(-s * dx + c * dy) > hy) continue;
+      const float h = map.at(ix, iy);
+      if (std::isnan(h)) continue;   // unknown: free
+      out.top = std::max(out.top, static_cast<double>(h));
+      out.bottom = std::min(out.bottom, static_cast<double>(h));
+      ++out.known;
+    }
+  }
+  if (out.known == 0) out.top = out.bottom = std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
+}  // namespace humanav::footstep_planner

@@ -1,0 +1,67 @@
+#pragma once
+// The heightmap of thesis 5.2: each cell keeps the belief N(h_c, sigma_c^2) about its height in
+// the (corrected) odometry frame. The points of a cloud are binned into the cells; z_c is the
+// maximum z of the points in cell c, and the belief is updated by a Kalman filter with no
+// dynamics (Pfaff et al. 2007):
+//   h_c(t+1)       = (sigma_z^2 h_c(t) + sigma_c^2(t) z_c) / (sigma_c^2(t) + sigma_z^2)   (5.2)
+//   sigma_c^2(t+1) =  sigma_z^2 sigma_c^2(t)             / (sigma_c^2(t) + sigma_z^2)   (5.3)
+// with sigma_z = k d^2 for the point's distance d from the sensor (Khoshelham and Oude Elberink
+// 2012). A cell seen for the first time takes z_c and sigma_z^2.
+//
+// Memory: 8 bytes per cell plus 4 of scratch; at the thesis' 4 mm that is 0.75 MB per square
+// metre. The grid grows (in growth_step pieces) to cover what was observed, never beyond
+// `limit` (points outside are counted and dropped), so a far outlier cannot allocate gigabytes.
+
+#include <humanav/grid/height_grid.hpp>
+
+#include <Eigen/Core>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <string>
+#include <vector>
+
+namespace humanav::heightmap {
+
+struct HeightFilterOptions {
+  double resolution = 0.004;                 // m (thesis 5.5.1 planner evaluation: 4 mm)
+  double sigma_per_square_metre = 1.425e-3;  // sigma_z = k d^2 (Khoshelham and Oude Elberink: 1.425e-3 / m)
+  double min_sigma = 1e-4;                   // m: sigma_z never below this
+  Eigen::Vector4d limit{-6, -6, 6, 6};       // xmin, ymin, xmax, ymax (m) the map may cover
+  double growth_step = 0.5;                  // m: the grid grows by whole pieces of this
+};
+
+/// Why the options are unusable (empty when fine).
+std::string validate(const HeightFilterOptions& options);
+
+struct InsertStats {
+  size_t points = 0, used = 0, outside_limit = 0, not_finite = 0;
+  size_t cells_updated = 0, cells_new = 0;
+  double seconds = 0;                        // thread CPU time of the update
+};
+
+class HeightFilter {
+ public:
+  explicit HeightFilter(const HeightFilterOptions& options = {});
+
+  /// Integrates one cloud (map frame, z up) whose points were measured at `ranges` (m) from
+  /// the sensor (same size as the cloud).
+  InsertStats insert(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& ranges);
+
+  const grid::HeightGrid& grid() const { return grid_; }
+  const HeightFilterOptions& options() const { return options_; }
+  size_t known_cells() const { return known_; }
+
+ private:
+  void grow_to(double xmin, double ymin, double xmax, double ymax);
+  double sigma_z(float range) const;
+
+  HeightFilterOptions options_;
+  grid::HeightGrid grid_;
+  std::vector<float> scratch_;        // per cell: the max z of the cloud being inserted (NaN: none)
+  std::vector<float> scratch_range_;  // ... and the range of that point
+  std::vector<size_t> touched_;
+  size_t known_ = 0;
+};
+
+}  // namespace humanav::heightmap

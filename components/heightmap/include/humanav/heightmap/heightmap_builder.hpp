@@ -1,0 +1,68 @@
+#pragma once
+// The heightmap component without DDS: the same combined clouds as depth_odometry (two head
+// views per stop, depth_odometry/view_collector.hpp, formed from the same inputs with the same
+// reference stamp), placed with the drift-corrected pose and integrated into the Kalman
+// heightmap (height_filter.hpp, thesis 5.2).
+//
+// A combined cloud is in the odom frame of the FK odometry. depth_odometry publishes x_t for
+// the same reference stamp; K = x_t x_hat_t^-1 carries the cloud into the corrected frame. The
+// cloud waits for that estimate until the odometry is estimate_wait_s past its stamp; then it is
+// inserted with the newest correction known (and says so).
+
+#include <humanav/depth_odometry/view_collector.hpp>
+#include <humanav/heightmap/height_filter.hpp>
+
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace humanav::heightmap {
+
+struct HeightmapOptions {
+  HeightFilterOptions filter;
+  depth_odometry::ViewOptions views;
+  double estimate_wait_s = 3.0;   // sim seconds a combined cloud waits for its depth_odometry pose
+  bool use_estimates = true;      // false: odometry alone places the clouds (no depth_odometry running)
+};
+
+std::string validate(const HeightmapOptions& options);
+
+struct MapUpdate {
+  int64_t stamp_ns = 0;           // the combined cloud's reference stamp
+  InsertStats insert;
+  bool corrected = false;         // placed with the depth_odometry estimate of its own stamp
+  std::string note;               // why not (waited too long, estimates disabled)
+};
+
+class HeightmapBuilder {
+ public:
+  HeightmapBuilder(const robot::RobotModel& nominal, const HeightmapOptions& options = {});
+
+  void set_robot(const robot::CalibratedRobot& robot) { views_.set_robot(robot); }
+  std::string add_joints(int64_t stamp_ns, const Eigen::VectorXd& q) { return views_.add_joints(stamp_ns, q); }
+  std::string add_odometry(int64_t stamp_ns, const geometry::Pose3& torso, const geometry::Pose3& stance_sole);
+  void add_walk_status(int64_t stamp_ns, bool walking) { views_.add_walk_status(stamp_ns, walking); }
+  /// depth_odometry/pose: the corrected torso pose at a combined cloud's stamp.
+  std::string add_estimate(int64_t stamp_ns, const geometry::Pose3& torso);
+  /// A depth cloud; returns the collector's verdict (error / not used / kept).
+  depth_odometry::CloudResult add_cloud(int64_t stamp_ns, const std::string& frame, const pcl::PointCloud<pcl::PointXYZ>& cloud);
+  /// Integrates the combined clouds whose pose is settled.
+  std::vector<MapUpdate> process();
+  /// Integrates a combined cloud with correction K (the benchmark drives this directly).
+  MapUpdate insert(const depth_odometry::CombinedCloud& cloud, const geometry::Pose3& correction);
+
+  const HeightFilter& filter() const { return filter_; }
+  size_t pending() const { return pending_.size(); }
+
+ private:
+  HeightmapOptions options_;
+  depth_odometry::ViewCollector views_;
+  HeightFilter filter_;
+  std::deque<depth_odometry::CombinedCloud> pending_;
+  std::deque<std::pair<int64_t, geometry::Pose3>> estimates_;   // recent, by stamp
+  geometry::Pose3 last_correction_ = geometry::Pose3::Identity();
+  int64_t newest_odometry_ns_ = 0;
+};
+
+}  // namespace humanav::heightmap

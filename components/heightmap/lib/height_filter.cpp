@@ -1,0 +1,121 @@
+#include <humanav/heightmap/height_filter.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <limits>
+
+namespace humanav::heightmap {
+namespace {
+
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
+
+}  // namespace
+
+std::string validate(const HeightFilterOptions& o) {
+  if (!(o.resolution >= 0.001) || !(o.resolution <= 1.0)) return "resolution must be in [0.001, 1] m";
+  if (!(o.sigma_per_square_metre > 0) || !(o.min_sigma > 0)) return "sigma_per_square_metre and min_sigma must be positive";
+  if (!o.limit.allFinite() || !(o.limit[2] > o.limit[0]) || !(o.limit[3] > o.limit[1]))
+    return "limit must be [xmin, ymin, xmax, ymax] with max > min";
+  const double cells = (o.limit[2] - o.limit[0]) * (o.limit[3] - o.limit[1]) / (o.resolution * o.resolution);
+  if (cells > 4e8) return "limit / resolution allow more than 4e8 cells (> 4.8 GB)";
+  if (!(o.growth_step >= o.resolution)) return "growth_step must be at least the resolution";
+  return "";
+}
+
+HeightFilter::HeightFilter(const HeightFilterOptions& options) : options_(options) { grid_.resolution = options_.resolution; }
+
+double HeightFilter::sigma_z(float range) const {
+  return std::max(options_.min_sigma, options_.sigma_per_square_metre * static_cast<double>(range) * range);
+}
+
+void HeightFilter::grow_to(double xmin, double ymin, double xmax, double ymax) {
+  const double step = options_.growth_step, r = options_.resolution;
+  const auto& lim = options_.limit;
+  // Whole growth steps on a lattice anchored at the limit's corner, clipped to the limit.
+  auto down = [&](double v, double l) { return std::max(l, l + std::floor((v - l) / step) * step); };
+  auto up = [&](double v, double l, double h) { return std::min(h, l + std::ceil((v - l) / step) * step); };
+  if (grid_.width > 0) {
+    xmin = std::min(xmin, grid_.origin_x);
+    ymin = std::min(ymin, grid_.origin_y);
+    xmax = std::max(xmax, grid_.origin_x + grid_.width * r);
+    ymax = std::max(ymax, grid_.origin_y + grid_.height * r);
+  }
+  const double x0 = down(xmin, lim[0]), y0 = down(ymin, lim[1]);
+  const double x1 = up(xmax, lim[0], lim[2]), y1 = up(ymax, lim[1], lim[3]);
+  const int width = static_cast<int>(std::lround((x1 - x0) / r)), height = static_cast<int>(std::lround((y1 - y0) / r));
+  const int dx = static_cast<int>(std::lround((grid_.origin_x - x0) / r)), dy = static_cast<int>(std::lround((grid_.origin_y - y0) / r));
+  if (grid_.width > 0 && width == grid_.width && height == grid_.height && dx == 0 && dy == 0) return;
+  grid::HeightGrid g = grid::HeightGrid::unknown(r, x0, y0, width, height);
+  for (int y = 0; y < grid_.height; ++y) {
+    std::copy_n(&grid_.heights[grid_.index(0, y)], grid_.width, &g.heights[g.index(dx, y + dy)]);
+    std::copy_n(&grid_.variances[grid_.index(0, y)], grid_.width, &g.variances[g.index(dx, y + dy)]);
+  }
+  grid_ = std::move(g);
+  scratch_.assign(grid_.cells(), kNone);
+  scratch_range_.assign(grid_.cells(), 0.f);
+}
+
+InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& ranges) {
+  InsertStats s;
+  const double t0 = thread_seconds();
+  s.points = points.size();
+  const auto& lim = options_.limit;
+  // The extent of the usable points decides whether the grid grows.
+  double xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY;
+  std::vector<char> usable(points.size(), 0);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const auto& p = points[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || i >= ranges.size() || !std::isfinite(ranges[i])) {
+      ++s.not_finite;
+      continue;
+    }
+    if (p.x < lim[0] || p.y < lim[1] || p.x >= lim[2] || p.y >= lim[3]) {
+      ++s.outside_limit;
+      continue;
+    }
+    usable[i] = 1;
+    xmin = std::min<double>(xmin, p.x), xmax = std::max<double>(xmax, p.x);
+    ymin = std::min<double>(ymin, p.y), ymax = std::max<double>(ymax, p.y);
+  }
+  if (xmin <= xmax) grow_to(xmin, ymin, xmax, ymax);
+  // z_c: the highest point per cell (5.2), remembered with its range for sigma_z.
+  touched_.clear();
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!usable[i]) continue;
+    const auto& p = points[i];
+    const int cx = std::clamp(grid_.column_of(p.x), 0, grid_.width - 1), cy = std::clamp(grid_.row_of(p.y), 0, grid_.height - 1);
+    const size_t c = grid_.index(cx, cy);
+    if (std::isnan(scratch_[c])) touched_.push_back(c);
+    if (std::isnan(scratch_[c]) || p.z > scratch_[c]) {
+      scratch_[c] = p.z;
+      scratch_range_[c] = ranges[i];
+    }
+    ++s.used;
+  }
+  for (size_t c : touched_) {
+    const double z = scratch_[c], var_z = std::pow(sigma_z(scratch_range_[c]), 2);
+    scratch_[c] = kNone;
+    if (!grid_.known(c)) {
+      grid_.heights[c] = static_cast<float>(z);
+      grid_.variances[c] = static_cast<float>(var_z);
+      ++s.cells_new;
+      ++known_;
+      continue;
+    }
+    const double h = grid_.heights[c], var_c = grid_.variances[c];
+    grid_.heights[c] = static_cast<float>((var_z * h + var_c * z) / (var_c + var_z));   // (5.2)
+    grid_.variances[c] = static_cast<float>(var_z * var_c / (var_c + var_z));          // (5.3)
+  }
+  s.cells_updated = touched_.size();
+  s.seconds = thread_seconds() - t0;
+  return s;
+}
+
+}  // namespace humanav::heightmap

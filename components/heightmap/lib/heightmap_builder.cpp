@@ -1,0 +1,79 @@
+#include <humanav/heightmap/heightmap_builder.hpp>
+
+#include <pcl/common/transforms.h>
+
+namespace humanav::heightmap {
+
+std::string validate(const HeightmapOptions& o) {
+  if (auto why = validate(o.filter); !why.empty()) return why;
+  if (auto why = depth_odometry::validate(o.views); !why.empty()) return why;
+  if (!(o.estimate_wait_s >= 0) || o.estimate_wait_s > 60) return "estimate_wait_s must be in [0, 60] s";
+  return "";
+}
+
+HeightmapBuilder::HeightmapBuilder(const robot::RobotModel& nominal, const HeightmapOptions& options)
+    : options_(options), views_(nominal, options.views), filter_(options.filter) {}
+
+std::string HeightmapBuilder::add_odometry(int64_t stamp_ns, const geometry::Pose3& torso, const geometry::Pose3& stance) {
+  auto why = views_.add_odometry(stamp_ns, torso, stance);
+  if (why.empty()) newest_odometry_ns_ = stamp_ns;
+  return why;
+}
+
+std::string HeightmapBuilder::add_estimate(int64_t stamp_ns, const geometry::Pose3& torso) {
+  if (!torso.matrix().allFinite()) return "pose is not finite";
+  if (!estimates_.empty() && stamp_ns <= estimates_.back().first) return "estimate stamp not newer than the previous one";
+  estimates_.emplace_back(stamp_ns, torso);
+  while (estimates_.size() > 16) estimates_.pop_front();
+  return "";
+}
+
+depth_odometry::CloudResult HeightmapBuilder::add_cloud(int64_t stamp_ns, const std::string& frame,
+                                                        const pcl::PointCloud<pcl::PointXYZ>& cloud) {
+  auto r = views_.add_cloud(stamp_ns, frame, cloud);
+  if (r.combined) {
+    pending_.push_back(std::move(*r.combined));
+    r.combined.reset();
+    while (pending_.size() > 4) pending_.pop_front();
+  }
+  return r;
+}
+
+MapUpdate HeightmapBuilder::insert(const depth_odometry::CombinedCloud& cloud, const geometry::Pose3& correction) {
+  MapUpdate u;
+  u.stamp_ns = cloud.stamp_ns;
+  pcl::PointCloud<pcl::PointXYZ> placed;
+  pcl::transformPointCloud(*cloud.points, placed, Eigen::Affine3f(correction.matrix().cast<float>()));
+  u.insert = filter_.insert(placed, cloud.ranges);
+  return u;
+}
+
+std::vector<MapUpdate> HeightmapBuilder::process() {
+  std::vector<MapUpdate> updates;
+  const int64_t wait_ns = static_cast<int64_t>(options_.estimate_wait_s * 1e9);
+  while (!pending_.empty()) {
+    const auto& cloud = pending_.front();
+    std::optional<geometry::Pose3> estimate;
+    for (const auto& [stamp, pose] : estimates_)
+      if (stamp == cloud.stamp_ns) estimate = pose;
+    std::string note;
+    if (estimate) {
+      last_correction_ = *estimate * cloud.torso_in_odom.inverse();   // K = x_t x_hat_t^-1
+    } else if (!options_.use_estimates) {
+      note = "placed by odometry (use_estimates is off)";
+    } else if (newest_odometry_ns_ - cloud.stamp_ns > wait_ns) {
+      note = "no depth_odometry pose for this cloud within " + std::to_string(options_.estimate_wait_s) +
+             " s: placed with the last correction";
+    } else {
+      break;   // wait for the estimate
+    }
+    const geometry::Pose3 correction = options_.use_estimates ? last_correction_ : geometry::Pose3::Identity();
+    updates.push_back(insert(cloud, correction));
+    updates.back().corrected = estimate.has_value();
+    updates.back().note = note;
+    pending_.pop_front();
+  }
+  return updates;
+}
+
+}  // namespace humanav::heightmap

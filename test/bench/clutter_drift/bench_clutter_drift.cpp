@@ -1,0 +1,191 @@
+// ./humanav bench clutter_drift: depth-camera odometry (thesis 5.1) against raw FK odometry on the
+// simulated clutter_course (thesis 5.5.2: 5.9 cm and 0.99 deg per metre vs 15.3 cm and 1.76 deg),
+// the time per alignment next to plain PCL GICP on the raw clouds in the same run, and the
+// heightmap update time per combined cloud (thesis 0.07 s). Prints a table per stop, writes a
+// JSON summary, a plot of the trajectories and an image of the heightmap.
+
+#include "clutter_course.hpp"
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+
+namespace {
+
+using humanav::bench::ClutterDriftResult;
+using humanav::bench::Stop;
+
+constexpr double kDeg = 180 / M_PI;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Summary {
+  double depth_cm = NAN, depth_deg = NAN, odometry_cm = NAN, odometry_deg = NAN;
+  double alignment_s = NAN, plain_s = NAN, heightmap_ms = NAN;
+  int aligned = 0, fallbacks = 0;
+  double ratio() const { return plain_s / alignment_s; }
+};
+
+Summary summarise(const ClutterDriftResult& r) {
+  Summary s;
+  if (r.stops.size() < 2 || !(r.walked() > 0)) return s;
+  const Stop& last = r.stops.back();
+  const double metres = r.walked();
+  s.depth_cm = 100 * humanav::bench::xy_error(last, last.estimate) / metres;
+  s.depth_deg = kDeg * humanav::bench::yaw_error(last, last.estimate) / metres;
+  s.odometry_cm = 100 * humanav::bench::xy_error(last, last.odometry) / metres;
+  s.odometry_deg = kDeg * humanav::bench::yaw_error(last, last.odometry) / metres;
+  std::vector<double> align, plain, map;
+  for (size_t i = 1; i < r.stops.size(); ++i) {
+    const auto& st = r.stops[i];
+    align.push_back(st.alignment_s);
+    if (st.plain_alignment_s > 0) plain.push_back(st.plain_alignment_s);
+    st.aligned ? ++s.aligned : ++s.fallbacks;
+  }
+  for (const auto& st : r.stops) map.push_back(st.heightmap_ms);
+  s.alignment_s = median(align);
+  s.plain_s = median(plain);
+  s.heightmap_ms = median(map);
+  return s;
+}
+
+void print_table(const ClutterDriftResult& r, const Summary& s) {
+  std::printf("%4s %7s %8s %8s %8s %8s %8s %8s %9s %s\n", "stop", "walked", "odo cm", "odo deg", "depth cm", "depth deg",
+              "align s", "plain s", "map ms", "alignment");
+  for (size_t i = 0; i < r.stops.size(); ++i) {
+    const auto& st = r.stops[i];
+    std::printf("%4zu %7.3f %8.2f %8.2f %8.2f %9.2f %8.3f %8.3f %9.2f %s\n", i, st.walked,
+                100 * humanav::bench::xy_error(st, st.odometry), kDeg * humanav::bench::yaw_error(st, st.odometry),
+                100 * humanav::bench::xy_error(st, st.estimate), kDeg * humanav::bench::yaw_error(st, st.estimate),
+                st.alignment_s, st.plain_alignment_s, st.heightmap_ms,
+                i == 0 ? "first" : st.aligned ? "GICP" : ("fallback: " + st.fallback).c_str());
+  }
+  std::printf("\n%-34s %10s %10s %10s\n", "", "measured", "target", "thesis");
+  std::printf("%-34s %10.2f %10s %10.1f\n", "depth_odometry drift cm/m", s.depth_cm, "<= 3", 5.9);
+  std::printf("%-34s %10.2f %10s %10.2f\n", "depth_odometry drift deg/m", s.depth_deg, "<= 0.5", 0.99);
+  std::printf("%-34s %10.2f %10s %10.1f\n", "odometry drift cm/m", s.odometry_cm, "", 15.3);
+  std::printf("%-34s %10.2f %10s %10.2f\n", "odometry drift deg/m", s.odometry_deg, "", 1.76);
+  std::printf("%-34s %10.3f %10s %10.2f\n", "alignment s (median)", s.alignment_s, "<= 0.1", 0.41);
+  std::printf("%-34s %10.3f\n", "plain GICP on raw clouds s (median)", s.plain_s);
+  std::printf("%-34s %10.1f\n", "speed-up over plain GICP (ratio)", s.ratio());
+  std::printf("%-34s %10.2f %10s %10.0f\n", "heightmap update ms (median)", s.heightmap_ms, "<= 20", 70.0);
+  std::printf("walked %.2f m in %zu stops; %d aligned, %d fell back to odometry; %u collisions, %u falls%s%s\n", r.walked(),
+              r.stops.size(), s.aligned, s.fallbacks, r.collisions, r.falls, r.error.empty() ? "" : "; COURSE FAILED: ",
+              r.error.c_str());
+}
+
+void write_json(const ClutterDriftResult& r, const Summary& s, uint64_t seed, double wall, const std::string& path) {
+  auto num = [](double v) {
+    std::ostringstream o;
+    if (std::isfinite(v)) o << std::setprecision(6) << v; else o << "null";
+    return o.str();
+  };
+  std::ofstream out(path);
+  out << "{\n  \"benchmark\": \"clutter_drift\",\n  \"seed\": " << seed << ",\n"
+      << "  \"walked_m\": " << num(r.walked()) << ",\n  \"stops\": " << r.stops.size() << ",\n"
+      << "  \"depth_odometry_drift_cm_per_m\": " << num(s.depth_cm) << ",\n"
+      << "  \"depth_odometry_drift_deg_per_m\": " << num(s.depth_deg) << ",\n"
+      << "  \"odometry_drift_cm_per_m\": " << num(s.odometry_cm) << ",\n"
+      << "  \"odometry_drift_deg_per_m\": " << num(s.odometry_deg) << ",\n"
+      << "  \"alignment_s_median\": " << num(s.alignment_s) << ",\n"
+      << "  \"plain_gicp_alignment_s_median\": " << num(s.plain_s) << ",\n"
+      << "  \"alignment_speed_ratio\": " << num(s.ratio()) << ",\n"
+      << "  \"heightmap_update_ms_median\": " << num(s.heightmap_ms) << ",\n"
+      << "  \"aligned_stops\": " << s.aligned << ",\n  \"fallback_stops\": " << s.fallbacks << ",\n"
+      << "  \"collisions\": " << r.collisions << ",\n  \"falls\": " << r.falls << ",\n"
+      << "  \"course_error\": \"" << r.error << "\",\n"
+      << "  \"thesis\": {\"depth_cm_per_m\": 5.9, \"depth_deg_per_m\": 0.99, \"odometry_cm_per_m\": 15.3, "
+         "\"odometry_deg_per_m\": 1.76, \"alignment_s\": 0.41, \"heightmap_update_s\": 0.07},\n"
+      << "  \"targets\": {\"depth_cm_per_m\": 3, \"depth_deg_per_m\": 0.5, \"alignment_s\": 0.1, \"heightmap_update_ms\": 20},\n"
+      << "  \"wall_time_s\": " << num(wall) << "\n}\n";
+}
+
+/// Truth (black), FK odometry (red) and depth odometry (blue) torso paths, relative to the first stop.
+void write_trajectories(const ClutterDriftResult& r, const Summary& s, const std::string& path) {
+  const double scale = 250, margin = 0.3;
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  for (const auto& st : r.stops)
+    for (const auto* p : {&st.truth, &st.odometry, &st.estimate}) {
+      x0 = std::min(x0, p->translation().x()), x1 = std::max(x1, p->translation().x());
+      y0 = std::min(y0, p->translation().y()), y1 = std::max(y1, p->translation().y());
+    }
+  x0 -= margin, x1 += margin, y0 -= margin, y1 += margin;
+  const int w = static_cast<int>((x1 - x0) * scale), h = static_cast<int>((y1 - y0) * scale) + 50;
+  cv::Mat image(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  auto px = [&](const Eigen::Vector3d& p) { return cv::Point(static_cast<int>((p.x() - x0) * scale), static_cast<int>((y1 - p.y()) * scale)); };
+  for (double g = std::ceil(x0 * 2) / 2; g <= x1; g += 0.5)
+    cv::line(image, px({g, y0, 0}), px({g, y1, 0}), cv::Scalar(225, 225, 225), 1);
+  for (double g = std::ceil(y0 * 2) / 2; g <= y1; g += 0.5)
+    cv::line(image, px({x0, g, 0}), px({x1, g, 0}), cv::Scalar(225, 225, 225), 1);
+  auto draw = [&](auto member, const cv::Scalar& colour) {
+    for (size_t i = 1; i < r.stops.size(); ++i)
+      cv::line(image, px((r.stops[i - 1].*member).translation()), px((r.stops[i].*member).translation()), colour, 2, cv::LINE_AA);
+    for (const auto& st : r.stops) cv::circle(image, px((st.*member).translation()), 3, colour, cv::FILLED);
+  };
+  draw(&Stop::truth, cv::Scalar(0, 0, 0));
+  draw(&Stop::odometry, cv::Scalar(0, 0, 220));
+  draw(&Stop::estimate, cv::Scalar(220, 80, 0));
+  char caption[240];
+  std::snprintf(caption, sizeof caption, "black: truth, red: FK odometry %.1f cm/m %.2f deg/m, blue: depth odometry %.1f cm/m %.2f deg/m; grid 0.5 m",
+                s.odometry_cm, s.odometry_deg, s.depth_cm, s.depth_deg);
+  cv::putText(image, caption, cv::Point(8, h - 18), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::imwrite(path, image);
+}
+
+/// The heightmap: grey levels from low (dark) to high (light) over 0 .. 12 cm, unknown cells blue.
+void write_heightmap(const humanav::grid::HeightGrid& g, const std::string& path) {
+  if (g.width == 0) return;
+  cv::Mat image(g.height, g.width, CV_8UC3);
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) {
+      const size_t i = g.index(x, y);
+      auto& px = image.at<cv::Vec3b>(g.height - 1 - y, x);
+      if (!g.known(i)) { px = cv::Vec3b(90, 40, 20); continue; }
+      const double level = std::clamp((g.heights[i] + 0.02) / 0.16, 0.0, 1.0);
+      const auto v = static_cast<uint8_t>(30 + 225 * level);
+      px = cv::Vec3b(v, v, v);
+    }
+  cv::imwrite(path, image);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Depth-camera odometry and heightmap on the clutter course (thesis 5.5.2)"};
+  humanav::bench::ClutterDriftOptions options;
+  std::string output = "bench-results/clutter_drift.json";
+  bool no_plain = false;
+  app.add_option("--seed", options.seed, "simulation seed (robot errors, slip, sensor noise)");
+  app.add_option("--output", output, "JSON path; the PNGs go beside it");
+  app.add_option("--voxel", options.depth.aligner.voxel_size, "depth_odometry voxel size (m)");
+  app.add_option("--resolution", options.heightmap_resolution, "heightmap resolution (m)");
+  app.add_flag("--no-plain", no_plain, "skip the plain-GICP baseline");
+  CLI11_PARSE(app, argc, argv);
+  options.plain_gicp = !no_plain;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto result = humanav::bench::run_clutter_drift(options);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto summary = summarise(result);
+  print_table(result, summary);
+  std::filesystem::path json(output);
+  if (json.has_parent_path()) std::filesystem::create_directories(json.parent_path());
+  write_json(result, summary, options.seed, wall, output);
+  const auto stem = (json.parent_path() / json.stem()).string();
+  write_trajectories(result, summary, stem + ".png");
+  write_heightmap(result.heightmap, stem + "_heightmap.png");
+  std::printf("wrote %s, %s.png, %s_heightmap.png (%.0f s)\n", output.c_str(), stem.c_str(), stem.c_str(), wall);
+  return result.error.empty() ? 0 : 1;
+}

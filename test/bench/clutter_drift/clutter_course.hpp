@@ -1,0 +1,58 @@
+#pragma once
+// The localization-and-mapping experiment of thesis 5.5.2 on the simulated clutter_course: the
+// Nao walks a scripted 3.65 m course (over the 6 cm bar, up the two 5 cm steps, along the
+// landing, down the two steps), pausing every second step (and after every step-over / onto /
+// down sequence) to record the two head views (yaw +-17 deg, camera 50 deg down, thesis 5.5).
+// The course is scripted from the true sole poses, like a perfect footstep planner: the
+// evaluation is about the pose estimate, not about planning.
+//
+// Every combined cloud is aligned by depth_odometry (ground removed, thinned GICP) and, side by
+// side on the same clouds, by plain PCL GICP on the raw clouds; the heightmap integrates it at
+// the corrected pose. Drift is measured at every stop relative to the first one, against
+// ground truth, for depth odometry and for raw FK odometry.
+
+#include <humanav/depth_odometry/depth_odometry.hpp>
+#include <humanav/grid/height_grid.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace humanav::bench {
+
+struct ClutterDriftOptions {
+  uint64_t seed = 1;
+  std::string world = "clutter_course";
+  double head_pitch = 20.0 * M_PI / 180;   // + the RGB-D mount's 30 deg = 50 deg down (thesis 5.5)
+  double heightmap_resolution = 0.004;     // thesis 5.5.1
+  bool plain_gicp = true;                  // the side-by-side baseline
+  depth_odometry::DepthOdometryOptions depth;
+};
+
+struct Stop {
+  int64_t stamp_ns = 0;
+  double walked = 0;                       // true distance walked up to this stop (m, sole midpoint)
+  geometry::Pose3 truth, odometry, estimate;   // relative to the first stop
+  bool aligned = false;
+  std::string fallback;
+  double alignment_s = 0;                  // ground removal + thinning + GICP
+  double plain_alignment_s = 0;            // plain GICP on the raw clouds (0: not run)
+  double heightmap_ms = 0;
+  size_t points = 0, aligned_points = 0;
+};
+
+struct ClutterDriftResult {
+  std::vector<Stop> stops;
+  grid::HeightGrid heightmap;
+  uint32_t collisions = 0, falls = 0;
+  std::string error;                       // the course could not be completed (and why)
+  double walked() const { return stops.empty() ? 0 : stops.back().walked; }
+};
+
+ClutterDriftResult run_clutter_drift(const ClutterDriftOptions& options);
+
+/// Planar xy and yaw error of an estimate against the truth (both relative to the first stop).
+double xy_error(const Stop& s, const geometry::Pose3& estimate);
+double yaw_error(const Stop& s, const geometry::Pose3& estimate);
+
+}  // namespace humanav::bench

@@ -1,0 +1,263 @@
+// Thesis 5.5.1 / Table 5.1: random 2.5 x 2.5 m heightmaps at 4 mm with bars, platforms and
+// blocks; start/goal pairs 1.5-3.0 m apart where the robot can stand; ARA* (eps 8 -> 1) with the
+// Dijkstra and the Euclidean heuristic, the planar-steps-only planner, and the optimal cost (A*,
+// eps = 1, cached per seed). One 10 s ARA* run per heuristic gives both limits: the solution it
+// holds at 5 s is exactly what a 5 s run returns (the search is deterministic).
+#include <humanav/footstep_planner/ihm_generator.hpp>
+#include <humanav/footstep_planner/planner.hpp>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <random>
+#include <sstream>
+
+using namespace humanav::footstep_planner;
+using humanav::geometry::Pose2;
+
+namespace {
+
+struct Problem {
+  int map = 0, index = 0;
+  Pose2 start, goal;
+};
+
+/// Fills a rotated rectangle (centre, size, yaw) with height z.
+void fill_rotated(TerrainMap& m, double cx, double cy, double length, double width, double yaw, float z) {
+  const double c = std::cos(yaw), s = std::sin(yaw), r = 0.5 * std::hypot(length, width);
+  for (int iy = std::max(0, m.cell_y(cy - r)); iy <= std::min(m.height - 1, m.cell_y(cy + r)); ++iy)
+    for (int ix = std::max(0, m.cell_x(cx - r)); ix <= std::min(m.width - 1, m.cell_x(cx + r)); ++ix) {
+      const double dx = m.centre_x(ix) - cx, dy = m.centre_y(iy) - cy;
+      if (std::abs(c * dx + s * dy) <= 0.5 * length && std::abs(-s * dx + c * dy) <= 0.5 * width)
+        m.at(ix, iy) = std::max(m.at(ix, iy), z);
+    }
+}
+
+/// Bars the robot can step over (the simulated step-over clears bars up to ~5 cm wide and 6 cm
+/// high), platforms it can climb (2-6 cm), and blocks it must walk around.
+TerrainMap random_map(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  TerrainMap m = TerrainMap::flat(2.5, 2.5, 0.004);
+  auto where = [&] { return 0.2 + 2.1 * u(rng); };
+  auto yaw = [&] { return u(rng) < 0.5 ? (u(rng) < 0.5 ? 0.0 : M_PI / 2) : M_PI * u(rng); };
+  for (int i = 0; i < 3; ++i)   // platforms
+    fill_rotated(m, where(), where(), 0.4 + 0.4 * u(rng), 0.4 + 0.4 * u(rng), yaw(), static_cast<float>(0.02 + 0.04 * u(rng)));
+  for (int i = 0; i < 5; ++i)   // bars
+    fill_rotated(m, where(), where(), 0.4 + 0.8 * u(rng), 0.015 + 0.025 * u(rng), yaw(), static_cast<float>(0.02 + 0.04 * u(rng)));
+  for (int i = 0; i < 6; ++i)   // blocks
+    fill_rotated(m, where(), where(), 0.05 + 0.25 * u(rng), 0.05 + 0.25 * u(rng), yaw(), static_cast<float>(0.1 + 0.2 * u(rng)));
+  return m;
+}
+
+std::vector<Problem> random_problems(const TerrainMap& map, const FootstepPlanner& planner, int map_index, int count,
+                                     std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Problem> out;
+  auto pose = [&] { return Pose2{0.2 + 2.1 * u(rng), 0.2 + 2.1 * u(rng), M_PI * (2 * u(rng) - 1)}; };
+  const auto params = planner.heuristic_params();
+  for (int attempt = 0; attempt < 100000 && static_cast<int>(out.size()) < count; ++attempt) {
+    Problem p{map_index, static_cast<int>(out.size()), pose(), pose()};
+    const double d = std::hypot(p.goal.x - p.start.x, p.goal.y - p.start.y);
+    if (d < 1.5 || d > 3.0) continue;
+    if (planner.standing_problem(map, p.start) || planner.standing_problem(map, p.goal)) continue;
+    // the two must be connected (thesis: every problem was solvable)
+    const DijkstraHeuristic reach(map, p.goal.x, p.goal.y, planner.options().goal_position_tolerance, params);
+    if (!std::isfinite(reach.distance(p.start.x, p.start.y))) continue;
+    out.push_back(p);
+  }
+  return out;
+}
+
+double cost_at(const PlanResult& r, double t) {
+  double best = -1;
+  for (const auto& s : r.solutions)
+    if (s.time_s <= t) best = s.cost;
+  return best;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? NAN : s / v.size();
+}
+
+double stddev(const std::vector<double>& v) {
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return v.size() < 2 ? 0 : std::sqrt(s / (v.size() - 1));
+}
+
+void draw(const TerrainMap& map, const std::vector<std::pair<Problem, PlanResult>>& plans, const std::string& path) {
+  cv::Mat img(map.height, map.width, CV_8UC3);
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < map.width; ++x) {
+      const float h = map.at(x, y);
+      const int g = 255 - static_cast<int>(std::clamp(h / 0.3f, 0.f, 1.f) * 200) - (h > 0.001f ? 30 : 0);
+      img.at<cv::Vec3b>(map.height - 1 - y, x) = cv::Vec3b(g, g, g);
+    }
+  auto px = [&](double x, double y) {
+    return cv::Point(static_cast<int>((x - map.origin_x) / map.resolution), map.height - 1 - static_cast<int>((y - map.origin_y) / map.resolution));
+  };
+  const EngineLimits l;
+  for (const auto& [p, r] : plans) {
+    for (const auto& s : r.steps()) {
+      std::vector<cv::Point> quad;
+      for (auto [u, v] : {std::pair{-0.08, -0.044}, {0.08, -0.044}, {0.08, 0.044}, {-0.08, 0.044}}) {
+        const double c = std::cos(s.pose.theta), sn = std::sin(s.pose.theta);
+        quad.push_back(px(s.pose.x + c * (u + l.foot_center_x) - sn * v, s.pose.y + sn * (u + l.foot_center_x) + c * v));
+      }
+      const cv::Scalar colour = s.kind == ActionKind::planar ? (s.foot == Foot::left ? cv::Scalar(200, 80, 0) : cv::Scalar(0, 140, 0))
+                                                             : cv::Scalar(0, 0, 220);
+      cv::polylines(img, quad, true, colour, 1, cv::LINE_AA);
+    }
+    cv::circle(img, px(p.start.x, p.start.y), 8, cv::Scalar(0, 160, 0), 2);
+    cv::drawMarker(img, px(p.goal.x, p.goal.y), cv::Scalar(0, 0, 200), cv::MARKER_CROSS, 18, 2);
+  }
+  cv::imwrite(path, img);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("footstep planner benchmark (thesis Table 5.1)");
+  uint32_t seed = 1;
+  int maps = 10, problems = 10, pictures = 3;
+  double long_limit = 10, short_limit = 5, optimal_limit = 300;
+  std::string output = "bench-results/footsteps.json", cache_dir = "bench-results/cache";
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);   // the script passes defaults first
+  app.add_option("--seed", seed, "generates the maps and problems");
+  app.add_option("--maps", maps, "random heightmaps");
+  app.add_option("--problems", problems, "start/goal pairs per map");
+  app.add_option("--limit", long_limit, "long time limit (s)");
+  app.add_option("--short-limit", short_limit, "short time limit (s)");
+  app.add_option("--optimal-limit", optimal_limit, "cap of the optimal A* per problem (s); unfinished: excluded");
+  app.add_option("--output", output);
+  app.add_option("--cache", cache_dir, "optimal costs per seed are kept here");
+  app.add_option("--pictures", pictures, "maps drawn with their plans");
+  CLI11_PARSE(app, argc, argv);
+
+  std::string note;
+  const IhmSet ihms = load_or_generate_ihms(cache_dir + "/ihm_v2.bin", &note);
+  std::cout << note << "\n";
+  PlannerOptions base;
+  base.time_limit = long_limit;
+  ActionSet::Options planar_opts;
+  planar_opts.planar_only = true;
+
+  // optimal costs cached per seed: "map problem status cost"
+  const std::string optimal_path = cache_dir + "/footsteps_optimal_seed" + std::to_string(seed) + "_" +
+                                   std::to_string(maps) + "x" + std::to_string(problems) + ".txt";
+  std::map<std::pair<int, int>, double> optimal;
+  {
+    std::ifstream in(optimal_path);
+    int m, p;
+    double c;
+    while (in >> m >> p >> c) optimal[{m, p}] = c;
+  }
+
+  std::mt19937 rng(seed);
+  struct Row {
+    Problem p;
+    double optimal = -1;
+    std::map<std::string, PlanResult> runs;
+  };
+  std::vector<Row> rows;
+  std::filesystem::create_directories(std::filesystem::path(output).parent_path());
+  std::filesystem::create_directories(cache_dir);
+  const std::string png_base = output.substr(0, output.rfind('.'));
+  for (int mi = 0; mi < maps; ++mi) {
+    const TerrainMap map = random_map(rng);
+    const FootstepPlanner dijkstra(ActionSet::nao(), ihms, base);
+    const auto list = random_problems(map, dijkstra, mi, problems, rng);
+    std::vector<std::pair<Problem, PlanResult>> drawn;
+    for (const auto& p : list) {
+      Row row;
+      row.p = p;
+      PlannerOptions o = base;
+      for (auto h : {HeuristicKind::dijkstra, HeuristicKind::euclidean}) {
+        o.heuristic = h;
+        row.runs[heuristic_name(h)] = FootstepPlanner(ActionSet::nao(), ihms, o).plan(map, p.start, p.goal);
+      }
+      o.heuristic = HeuristicKind::dijkstra;
+      row.runs["planar"] = FootstepPlanner(ActionSet::nao(planar_opts), ihms, o).plan(map, p.start, p.goal);
+      if (auto it = optimal.find({mi, p.index}); it != optimal.end()) {
+        row.optimal = it->second;
+      } else {
+        PlannerOptions a = base;
+        a.initial_epsilon = 1.0;
+        a.time_limit = optimal_limit;
+        const auto r = FootstepPlanner(ActionSet::nao(), ihms, a).plan(map, p.start, p.goal);
+        row.optimal = r.ok() && r.epsilon == 1.0 ? r.cost : -1;
+        optimal[{mi, p.index}] = row.optimal;
+        std::ofstream(optimal_path, std::ios::app) << mi << " " << p.index << " " << row.optimal << "\n";
+      }
+      const auto& d = row.runs["dijkstra"];
+      const auto& e = row.runs["euclid"];
+      std::printf("map %d problem %d  %.2f m  dijkstra %s first %.3f s cost %.2f (%zu states) | euclid %s first %.3f s cost %.2f (%zu states) | planar %s | optimal %.2f\n",
+                  mi, p.index, std::hypot(p.goal.x - p.start.x, p.goal.y - p.start.y), status_name(d.status),
+                  d.first_solution_s, d.cost, d.expansions, status_name(e.status), e.first_solution_s, e.cost, e.expansions,
+                  status_name(row.runs["planar"].status), row.optimal);
+      std::fflush(stdout);
+      if (mi < pictures) drawn.emplace_back(p, d);
+      rows.push_back(std::move(row));
+    }
+    if (mi < pictures) draw(map, drawn, png_base + "_map" + std::to_string(mi) + ".png");
+  }
+
+  // Table 5.1
+  std::ostringstream json;
+  json << "{\n  \"seed\": " << seed << ",\n  \"problems\": " << rows.size() << ",\n  \"maps\": " << maps << ",\n";
+  std::printf("\n%-10s %-6s %-9s %-22s %-20s\n", "heuristic", "limit", "success", "t_first median (mean±sd)", "suboptimality mean±sd");
+  for (const char* h : {"dijkstra", "euclid"})
+    for (double limit : {long_limit, short_limit}) {
+      int solved = 0;
+      std::vector<double> first, ratio;
+      for (const auto& r : rows) {
+        const auto& run = r.runs.at(h);
+        const double c = cost_at(run, limit);
+        if (c < 0) continue;
+        ++solved;
+        first.push_back(run.first_solution_s);
+        if (r.optimal > 0) ratio.push_back(c / r.optimal);
+      }
+      const double rate = rows.empty() ? 0 : static_cast<double>(solved) / rows.size();
+      const std::string tag = std::to_string(static_cast<int>(limit)) + "s";
+      std::printf("%-10s %-6s %-9.2f %.3f (%.3f±%.3f)        %.3f±%.3f (n=%zu)\n", h, tag.c_str(), rate, median(first),
+                  mean(first), stddev(first), mean(ratio), stddev(ratio), ratio.size());
+      json << "  \"success_rate_" << tag << "_" << h << "\": " << rate << ",\n";
+      json << "  \"median_first_solution_s_" << h << "_" << tag << "\": " << median(first) << ",\n";
+      json << "  \"mean_first_solution_s_" << h << "_" << tag << "\": " << mean(first) << ",\n";
+      json << "  \"suboptimality_" << h << "_" << tag << "\": " << mean(ratio) << ",\n";
+      json << "  \"suboptimality_sd_" << h << "_" << tag << "\": " << stddev(ratio) << ",\n";
+      json << "  \"suboptimality_n_" << h << "_" << tag << "\": " << ratio.size() << ",\n";
+      if (limit == short_limit) json << "  \"median_first_solution_s_" << h << "\": " << median(first) << ",\n";
+    }
+  int planar_solved = 0;
+  for (const auto& r : rows) planar_solved += cost_at(r.runs.at("planar"), long_limit) >= 0;
+  const double planar_rate = rows.empty() ? 0 : static_cast<double>(planar_solved) / rows.size();
+  std::printf("planar-only success at %.0f s: %.2f (thesis 0.91)\n", long_limit, planar_rate);
+  int optimal_known = 0;
+  for (const auto& r : rows) optimal_known += r.optimal > 0;
+  json << "  \"planar_only_success_rate_10s\": " << planar_rate << ",\n";
+  json << "  \"optimal_known\": " << optimal_known << ",\n";
+  json << "  \"thesis_suboptimality_dijkstra_5s\": 1.08,\n  \"thesis_suboptimality_dijkstra_10s\": 1.04,\n";
+  json << "  \"thesis_first_solution_s_dijkstra_5s\": 0.71,\n  \"thesis_planar_only_success_rate_10s\": 0.91\n}\n";
+  std::ofstream(output) << json.str();
+  std::cout << "wrote " << output << " and " << png_base << "_map*.png\n";
+}

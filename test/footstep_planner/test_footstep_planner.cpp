@@ -1,0 +1,240 @@
+#include <humanav/footstep_planner/ihm_generator.hpp>
+#include <humanav/footstep_planner/planner.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+using namespace humanav::footstep_planner;
+using humanav::geometry::Pose2;
+
+namespace {
+
+const IhmSet& ihms() {
+  static const IhmSet set = load_or_generate_ihms(default_ihm_cache_path());
+  return set;
+}
+
+PlannerOptions exhaustive(HeuristicKind h = HeuristicKind::dijkstra, double eps = 1.0) {
+  PlannerOptions o;
+  o.heuristic = h;
+  o.initial_epsilon = eps;
+  o.time_limit = 0;   // until epsilon = 1 is done
+  return o;
+}
+
+/// A map of `sx` x `sy` m at 4 mm with a bar across it at x = bar_x.
+TerrainMap bar_map(double sx, double sy, double bar_x, double width, float height) {
+  TerrainMap m = TerrainMap::flat(sx, sy, 0.004);
+  m.fill_box(bar_x - 0.5 * width, 0, bar_x + 0.5 * width, sy, height);
+  return m;
+}
+
+bool uses(const PlanResult& r, ActionKind kind) {
+  for (const auto& s : r.steps())
+    if (s.kind == kind) return true;
+  return false;
+}
+
+/// Corners' x range of a footprint.
+std::pair<double, double> x_extent(const Pose2& sole) {
+  const EngineLimits l;
+  double lo = 1e9, hi = -1e9;
+  for (double u : {-0.08, 0.08})
+    for (double v : {-0.044, 0.044}) {
+      const double x = sole.x + std::cos(sole.theta) * (u + l.foot_center_x) - std::sin(sole.theta) * v;
+      lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+  return {lo, hi};
+}
+
+}  // namespace
+
+TEST(InverseHeightmap, StepOverSweepsTheSwingFootHighAboveTheBar) {
+  const auto* over = ihms().find({13, Context::t_posture, 0});
+  ASSERT_NE(over, nullptr);
+  // Between where the lead foot starts (the sole before the T-step) and where it lands, the
+  // lowest body part is the swing foot at its apex: 8 cm above the sole, the foot box 5 mm up.
+  const auto set = ActionSet::nao();
+  const Pose2 t_foot = humanav::geometry::compose({0, 0.095, 0}, mirrored_for(Foot::right, set[12].step));
+  const Pose2 lead_start = humanav::geometry::relative(t_foot, {0, 0.095, 0});
+  const Pose2 lead_end = mirrored_for(Foot::left, set[13].lead);
+  const double mx = 0.5 * (lead_start.x + lead_end.x), my = 0.5 * (lead_start.y + lead_end.y);
+  const double lowest = over->lowest_near(mx, my, 0.02);
+  EXPECT_GT(lowest, 0.07);    // clears a 6 cm bar
+  EXPECT_LT(lowest, 0.10);    // and it is the foot, not nothing
+  // a planar step never lifts the foot that high
+  const auto& planar = ihms().find({1, Context::forward, 0})->cells;
+  EXPECT_LT(std::min_element(planar.begin(), planar.end(), [](auto& a, auto& b) { return a.min_z < b.min_z; })->min_z, 0.04);
+}
+
+TEST(Collision, StepOverAcceptsASixCentimetreBarAndRejectsATallerOne) {
+  const FootstepPlanner planner(ActionSet::nao(), ihms(), exhaustive());
+  FootState t_state{{1.0, 0.8, -M_PI / 2}, Foot::right, Context::t_posture, 0};
+  const TerrainMap flat = TerrainMap::flat(2.0, 1.6, 0.004);
+  std::string why;
+  const auto free_move = planner.successor(flat, TerrainIndex(flat), t_state, 13, &why);
+  ASSERT_TRUE(free_move) << why;
+  // the bar fills the gap between the starting feet (T foot, lead start) and the landings
+  const double gap_start = std::max(x_extent(t_state.sole).second, x_extent(humanav::geometry::compose(
+      t_state.sole, humanav::geometry::relative(mirrored_for(Foot::right, ActionSet::nao()[12].step), {}))).second);
+  const double gap_end = std::min(x_extent(free_move->steps[0].pose).first, x_extent(free_move->steps[1].pose).first);
+  ASSERT_GT(gap_end - gap_start, 0.04);
+  const double centre = 0.5 * (gap_start + gap_end);
+  const TerrainMap low = bar_map(2.0, 1.6, centre, 0.03, 0.06f);
+  const TerrainMap high = bar_map(2.0, 1.6, centre, 0.03, 0.10f);
+  EXPECT_TRUE(planner.successor(low, TerrainIndex(low), t_state, 13, &why)) << why;
+  EXPECT_FALSE(planner.successor(high, TerrainIndex(high), t_state, 13, &why));
+  EXPECT_NE(why.find("collides"), std::string::npos) << why;
+  // a planar step into the bar is rejected as well
+  FootState standing{{centre - 0.16, 0.8, 0}, Foot::right, Context::forward, 0};
+  EXPECT_FALSE(planner.successor(low, TerrainIndex(low), standing, 1, &why));
+}
+
+TEST(Planner, PlanarOnlyFailsWhereAStepOverIsNeeded) {
+  // 4 cm wide: the simulated T-step sweeps its foot 3.5 cm high up to 14 cm ahead of the
+  // stance, which leaves a 5.5 cm gap before the step-over's landing (docs/footstep_planning.md).
+  const TerrainMap map = bar_map(1.4, 1.0, 0.7, 0.04, 0.05f);
+  PlannerOptions o;
+  o.time_limit = 10;
+  o.stop_after_first = true;
+  const FootstepPlanner full(ActionSet::nao(), ihms(), o);
+  ActionSet::Options planar;
+  planar.planar_only = true;
+  const FootstepPlanner planar_only(ActionSet::nao(planar), ihms(), o);
+  const auto r = full.plan(map, {0.35, 0.5, 0}, {1.05, 0.5, 0});
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_TRUE(uses(r, ActionKind::over));
+  EXPECT_TRUE(uses(r, ActionKind::t_step));
+  const auto p = planar_only.plan(map, {0.35, 0.5, 0}, {1.05, 0.5, 0});
+  EXPECT_FALSE(p.ok());
+  EXPECT_FALSE(p.reason.empty());
+}
+
+TEST(Planner, ClimbsOntoAndDownFromAPlatform) {
+  TerrainMap map = TerrainMap::flat(1.8, 1.0, 0.004);
+  map.fill_box(0.6, 0, 1.2, 1.0, 0.04f);
+  const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
+  const auto r = planner.plan(map, {0.3, 0.5, 0}, {1.5, 0.5, 0});
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_TRUE(uses(r, ActionKind::onto));
+  EXPECT_TRUE(uses(r, ActionKind::down));
+}
+
+TEST(Planner, AraStarImprovesToEpsilonOneAndEqualsAStar) {
+  TerrainMap map = TerrainMap::flat(0.8, 0.6, 0.004);
+  map.fill_box(0.38, 0.25, 0.45, 0.32, 0.2f);   // a block to walk around
+  const Pose2 start{0.2, 0.3, 0}, goal{0.6, 0.32, 0};
+  const auto ara = FootstepPlanner(ActionSet::nao(), ihms(), exhaustive(HeuristicKind::dijkstra, 8.0)).plan(map, start, goal);
+  const auto astar = FootstepPlanner(ActionSet::nao(), ihms(), exhaustive(HeuristicKind::dijkstra, 1.0)).plan(map, start, goal);
+  ASSERT_TRUE(ara.ok()) << ara.reason;
+  ASSERT_TRUE(astar.ok()) << astar.reason;
+  ASSERT_GE(ara.solutions.size(), 2u);
+  EXPECT_DOUBLE_EQ(ara.solutions.front().epsilon, 8.0);
+  EXPECT_DOUBLE_EQ(ara.solutions.back().epsilon, 1.0);
+  EXPECT_GE(ara.solutions.front().cost, ara.solutions.back().cost);
+  EXPECT_NEAR(ara.cost, astar.cost, 1e-9);
+  EXPECT_LE(ara.first_solution_s, ara.planning_time_s);
+}
+
+TEST(Heuristic, NeitherHeuristicOverestimatesOnSmallMaps) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  const auto set = ActionSet::nao();
+  const auto params = HeuristicParams::for_actions(set);
+  int checked = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    TerrainMap map = TerrainMap::flat(0.8, 0.6, 0.004);
+    // a block beside the way and one to walk around
+    const double x = 0.38 + 0.05 * u(rng);
+    map.fill_box(x, 0.22 + 0.05 * u(rng), x + 0.06, 0.34, static_cast<float>(0.1 + 0.1 * u(rng)));
+    map.fill_box(0.1, 0.0, 0.2, 0.08, 0.3f);
+    const Pose2 start{0.2, 0.3, 0}, goal{0.6, 0.28 + 0.06 * u(rng), 0};
+    const auto opt = FootstepPlanner(set, ihms(), exhaustive()).plan(map, start, goal);
+    ASSERT_TRUE(opt.ok()) << opt.reason;
+    const PlannerOptions o;
+    const DijkstraHeuristic dijkstra(map, goal.x, goal.y, o.goal_position_tolerance, params);
+    double remaining = opt.cost;
+    auto check = [&](const FootState& s) {
+      const Pose2 c = FootstepPlanner::centre_of(s);
+      const double euclid = std::max(0.0, std::hypot(c.x - goal.x, c.y - goal.y) - o.goal_position_tolerance) / params.v_max;
+      EXPECT_LE(euclid, remaining + 1e-9);
+      EXPECT_LE(dijkstra.distance(c.x, c.y) / params.v_max, remaining + 1e-9) << "trial " << trial;
+      ++checked;
+    };
+    const auto& first = opt.transitions.front().from;
+    check(first);
+    for (const auto& t : opt.transitions) {
+      remaining -= set[t.action].duration;
+      check(t.to);
+    }
+    // the Dijkstra heuristic is the better informed one at the start
+    const Pose2 c = FootstepPlanner::centre_of(first);
+    EXPECT_GE(dijkstra.distance(c.x, c.y) + 1e-9, std::hypot(c.x - goal.x, c.y - goal.y) - 0.06);
+  }
+  EXPECT_GT(checked, 10);
+}
+
+TEST(BadInput, ClearFailuresWithReasons) {
+  const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
+  const Pose2 start{0.3, 0.5, 0}, goal{1.0, 0.5, 0};
+  TerrainMap nan_map = TerrainMap::flat(1.4, 1.0, 0.004);
+  nan_map.resolution = std::numeric_limits<double>::quiet_NaN();
+  auto r = planner.plan(nan_map, start, goal);
+  EXPECT_EQ(r.status, PlanStatus::map_invalid);
+  EXPECT_NE(r.reason.find("resolution"), std::string::npos) << r.reason;
+
+  TerrainMap inf_map = TerrainMap::flat(1.4, 1.0, 0.004);
+  inf_map.at(10, 10) = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(planner.plan(inf_map, start, goal).status, PlanStatus::map_invalid);
+  EXPECT_NE(validate_terrain(TerrainMap::flat(0.1, 0.1, 0.004), std::vector<float>(625, std::nanf(""))), "");
+
+  TerrainMap wrong = TerrainMap::flat(1.4, 1.0, 0.004);
+  wrong.heights.resize(100);
+  r = planner.plan(wrong, start, goal);
+  EXPECT_EQ(r.status, PlanStatus::map_invalid);
+  EXPECT_NE(r.reason.find("heights for"), std::string::npos) << r.reason;
+
+  // goal on top of a 20 cm block: flat, but nothing leads up there
+  TerrainMap block = TerrainMap::flat(1.4, 1.0, 0.004);
+  block.fill_box(0.8, 0.3, 1.2, 0.7, 0.2f);
+  r = planner.plan(block, start, goal);
+  EXPECT_EQ(r.status, PlanStatus::goal_invalid);
+  EXPECT_NE(r.reason.find("unreachable"), std::string::npos) << r.reason;
+
+  // start astride a bar
+  const TerrainMap bar = bar_map(1.4, 1.0, 0.3, 0.03, 0.05f);
+  r = planner.plan(bar, start, goal);
+  EXPECT_EQ(r.status, PlanStatus::start_invalid);
+  EXPECT_NE(r.reason.find("start in collision"), std::string::npos) << r.reason;
+
+  // the planner stays usable
+  EXPECT_TRUE(planner.plan(TerrainMap::flat(1.4, 1.0, 0.004), start, goal).ok());
+}
+
+TEST(Planner, UnknownCellsAreFree) {
+  TerrainMap map = TerrainMap::flat(1.4, 1.0, 0.004);
+  map.fill_box(0.5, 0, 0.9, 1.0, std::nanf(""));
+  const auto r = FootstepPlanner(ActionSet::nao(), ihms(), PlannerOptions{}).plan(map, {0.3, 0.5, 0}, {1.1, 0.5, 0});
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_FALSE(uses(r, ActionKind::t_step));
+}
+
+TEST(Planner, MapChangeInvalidatesOnlyWhenThePlanIsAffected) {
+  TerrainMap map = TerrainMap::flat(1.6, 1.2, 0.004);
+  const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
+  const auto r = planner.plan(map, {0.3, 0.6, 0}, {1.3, 0.6, 0});
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_FALSE(planner.check_plan(map, r));
+  TerrainMap far = map;
+  far.fill_box(0.6, 1.0, 0.9, 1.2, 0.15f);   // beside the path
+  EXPECT_FALSE(planner.check_plan(far, r)) << *planner.check_plan(far, r);
+  TerrainMap blocked = map;
+  blocked.fill_box(0.75, 0.5, 0.85, 0.7, 0.15f);   // on it
+  const auto why = planner.check_plan(blocked, r);
+  ASSERT_TRUE(why);
+  EXPECT_NE(why->find("step"), std::string::npos);
+}

@@ -1,0 +1,164 @@
+// The Kalman heightmap (thesis 5.2, eqs 5.2-5.3), its growth within the memory limit, the
+// Heightmap message conversion, and the builder placing combined clouds with depth_odometry's
+// estimate.
+#include "../depth_odometry/synthetic_stop.hpp"
+
+#include <humanav/heightmap/heightmap_builder.hpp>
+#include <humanav/msg/heightmap.hpp>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace hm = humanav::heightmap;
+namespace msg = humanav::msg;
+using humanav::geometry::Pose3;
+using humanav::geometry::pose_from_xyz_rpy;
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+Cloud points(std::initializer_list<Eigen::Vector3f> ps) {
+  Cloud c;
+  for (const auto& p : ps) c.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  return c;
+}
+
+hm::HeightFilterOptions small_map() {
+  hm::HeightFilterOptions o;
+  o.resolution = 0.01;
+  o.limit = {-1, -1, 1, 1};
+  o.growth_step = 0.1;
+  return o;
+}
+
+TEST(HeightFilter, FirstObservationThenKalmanUpdate) {
+  hm::HeightFilter f(small_map());
+  const double k = f.options().sigma_per_square_metre;
+  f.insert(points({{0.005f, 0.005f, 0.10f}}), {1.0f});
+  const auto& g = f.grid();
+  const size_t c = g.index(g.column_of(0.005), g.row_of(0.005));
+  ASSERT_TRUE(g.known(c));
+  EXPECT_FLOAT_EQ(g.heights[c], 0.10f);
+  const double var1 = k * k;                     // sigma_z = k d^2, d = 1 m
+  EXPECT_NEAR(g.variances[c], var1, 1e-12);
+  f.insert(points({{0.005f, 0.005f, 0.12f}}), {2.0f});
+  const double var2 = std::pow(k * 4, 2);        // d = 2 m: sigma_z 4x larger
+  EXPECT_NEAR(f.grid().heights[c], (var2 * 0.10 + var1 * 0.12) / (var1 + var2), 1e-6);   // (5.2)
+  EXPECT_NEAR(f.grid().variances[c], var1 * var2 / (var1 + var2), 1e-12);               // (5.3)
+  EXPECT_LT(f.grid().heights[c], 0.1015f);       // the far measurement counts little
+}
+
+TEST(HeightFilter, TheHighestPointOfACellIsItsMeasurement) {
+  hm::HeightFilter f(small_map());
+  auto s = f.insert(points({{0.001f, 0.001f, 0.02f}, {0.009f, 0.009f, 0.07f}, {0.005f, 0.002f, 0.04f}}), {1, 1, 1});
+  EXPECT_EQ(s.cells_updated, 1u);
+  EXPECT_EQ(s.cells_new, 1u);
+  EXPECT_FLOAT_EQ(*f.grid().height_at(0.005, 0.005), 0.07f);
+}
+
+TEST(HeightFilter, GrowsToCoverPointsKeepsCellsAndStaysWithinTheLimit) {
+  hm::HeightFilter f(small_map());
+  f.insert(points({{0.05f, 0.05f, 0.1f}}), {1});
+  const int w0 = f.grid().width;
+  auto s = f.insert(points({{-0.55f, 0.75f, 0.2f}, {5.0f, 0.0f, 0.3f}, {NAN, 0.f, 0.f}}), {1, 1, 1});
+  EXPECT_EQ(s.outside_limit, 1u);
+  EXPECT_EQ(s.not_finite, 1u);
+  EXPECT_GT(f.grid().width, w0);
+  EXPECT_FLOAT_EQ(*f.grid().height_at(0.05, 0.05), 0.1f);     // moved, not lost
+  EXPECT_FLOAT_EQ(*f.grid().height_at(-0.55, 0.75), 0.2f);
+  EXPECT_FALSE(f.grid().height_at(0.5, -0.5).has_value());
+  EXPECT_LE(f.grid().origin_x + f.grid().width * f.grid().resolution, 1.0 + 1e-9);
+  EXPECT_EQ(f.known_cells(), 2u);
+  EXPECT_EQ(humanav::heightmap::validate(hm::HeightFilterOptions{}), "");
+  hm::HeightFilterOptions huge;
+  huge.limit = {-1000, -1000, 1000, 1000};
+  EXPECT_NE(hm::validate(huge), "");
+}
+
+TEST(HeightmapMessage, RoundTripAndRefusals) {
+  auto g = humanav::grid::HeightGrid::unknown(0.004, 0.5, -1.0, 5, 4);
+  g.heights[3] = 0.05f;
+  g.variances[3] = 1e-6f;
+  msg::Owned<humanav_msg_Heightmap> m;
+  msg::to_heightmap_msg(g, *m);
+  humanav::grid::HeightGrid back;
+  ASSERT_EQ(msg::to_height_grid(*m, back), "");
+  EXPECT_EQ(back.width, 5);
+  EXPECT_EQ(back.height, 4);
+  EXPECT_DOUBLE_EQ(back.origin_x, 0.5);
+  EXPECT_FLOAT_EQ(back.heights[3], 0.05f);
+  EXPECT_TRUE(std::isnan(back.heights[0]));
+  EXPECT_EQ(msg::validate_height_grid(g), "");
+
+  g.variances[3] = NAN;   // a known cell without a variance: never published, never accepted
+  EXPECT_NE(msg::validate_height_grid(g).find("variance"), std::string::npos);
+  msg::to_heightmap_msg(g, *m);
+  EXPECT_NE(msg::to_height_grid(*m, back).find("cell 3"), std::string::npos);
+  g.variances[3] = 1e-6f;
+  g.heights[2] = INFINITY;
+  EXPECT_NE(msg::validate_height_grid(g).find("infinite"), std::string::npos);
+  g.heights[2] = NAN;
+  msg::to_heightmap_msg(g, *m);
+  m->width = 6;
+  EXPECT_NE(msg::to_height_grid(*m, back).find("expected width x height"), std::string::npos);
+  m->width = 5;
+  m->origin.orientation = {0, 0, 0.7071, 0.7071};
+  EXPECT_NE(msg::to_height_grid(*m, back).find("rotated"), std::string::npos);
+  m->origin.orientation = {0, 0, 0, 1};
+  m->resolution = 0;
+  EXPECT_NE(msg::to_height_grid(*m, back).find("resolution"), std::string::npos);
+}
+
+struct BuilderFixture : ::testing::Test {
+  humanav::robot::RobotModel model = humanav::robot::RobotModel::nao();
+  humanav::test::StopFeeder feeder{model};
+  humanav::test::SyntheticWorld world = humanav::test::cluttered_world();
+
+  /// A stop of the robot into the builder; returns the combined cloud's stamp (the newer view's).
+  int64_t stop(hm::HeightmapBuilder& b, int64_t t0, const Pose3& odom, const Pose3& truth) {
+    feeder.stand(
+        t0, world, odom, truth, [&](int64_t t, const Pose3& p, const Pose3& s) { ASSERT_EQ(b.add_odometry(t, p, s), ""); },
+        [&](int64_t t, const Eigen::VectorXd& q) { ASSERT_EQ(b.add_joints(t, q), ""); },
+        [&](int64_t t, const pcl::PointCloud<pcl::PointXYZ>& c) { ASSERT_EQ(b.add_cloud(t, "RgbdCamera_optical", c).error, ""); });
+    return t0 + 1'500'000'000;
+  }
+};
+
+TEST_F(BuilderFixture, PlacesTheCombinedCloudWithTheDepthOdometryEstimate) {
+  hm::HeightmapOptions o;
+  o.filter.resolution = 0.01;
+  hm::HeightmapBuilder b(model, o);
+  // Odometry is 5 cm off in x; depth_odometry's estimate for the cloud's stamp is the truth.
+  const Pose3 truth = pose_from_xyz_rpy(0, 0, 0.31, 0, 0, 0), odom = pose_from_xyz_rpy(0.05, 0, 0.31, 0, 0, 0);
+  const int64_t stamp = stop(b, 1'000'000'000, odom, truth);
+  EXPECT_TRUE(b.process().empty());   // waits for the estimate
+  EXPECT_EQ(b.pending(), 1u);
+  ASSERT_EQ(b.add_estimate(stamp, truth), "");
+  auto updates = b.process();
+  ASSERT_EQ(updates.size(), 1u);
+  EXPECT_TRUE(updates[0].corrected);
+  EXPECT_GT(updates[0].insert.cells_new, 1000u);
+  const auto& g = b.filter().grid();
+  EXPECT_NEAR(*g.height_at(1.05, 0.0), 0.06, 0.005);   // on the bar (x 1.0 .. 1.1): in place with the estimate
+  EXPECT_NEAR(*g.height_at(0.6, 0.0), 0.0, 0.005);     // the floor
+  EXPECT_NEAR(*g.height_at(0.725, 0.555), 0.10, 0.005);   // the near edges of the blocks each view sees
+  EXPECT_NEAR(*g.height_at(0.725, -0.605), 0.08, 0.005);
+  EXPECT_NEAR(*g.height_at(0.98, 0.0), 0.0, 0.005);    // in front of the bar: with odometry it would be on it
+}
+
+TEST_F(BuilderFixture, WithoutAnEstimateTheCloudGoesInAfterTheWaitAndSaysSo) {
+  hm::HeightmapOptions o;
+  o.filter.resolution = 0.01;
+  o.estimate_wait_s = 0.5;
+  hm::HeightmapBuilder b(model, o);
+  const Pose3 pose = pose_from_xyz_rpy(0, 0, 0.31, 0, 0, 0);
+  const int64_t stamp = stop(b, 1'000'000'000, pose, pose);
+  EXPECT_TRUE(b.process().empty());
+  ASSERT_EQ(b.add_odometry(stamp + 600'000'000, pose, pose), "");
+  auto updates = b.process();
+  ASSERT_EQ(updates.size(), 1u);
+  EXPECT_FALSE(updates[0].corrected);
+  EXPECT_NE(updates[0].note.find("no depth_odometry pose"), std::string::npos) << updates[0].note;
+  EXPECT_NE(b.add_estimate(1, Pose3(Eigen::Matrix4d::Constant(NAN))), "");
+}
+
+}  // namespace
