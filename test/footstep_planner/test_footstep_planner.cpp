@@ -1,5 +1,6 @@
 #include <humanav/footstep_planner/ihm_generator.hpp>
 #include <humanav/footstep_planner/planner.hpp>
+#include <humanav/sim/walking_limits.hpp>
 
 #include <gtest/gtest.h>
 
@@ -237,4 +238,32 @@ TEST(Planner, MapChangeInvalidatesOnlyWhenThePlanIsAffected) {
   const auto why = planner.check_plan(blocked, r);
   ASSERT_TRUE(why);
   EXPECT_NE(why->find("step"), std::string::npos);
+}
+
+// The planner carries its own copy of the controller's limits so that it needs no simulator; the
+// copy must be what the walking engine enforces, or plans would be refused when executed.
+TEST(FootstepActions, EngineLimitsAgreeWithTheWalkingController) {
+  const EngineLimits planner;
+  const humanav::sim::ControllerLimits engine;
+  auto same = [](const humanav::robot::StepRange& a, const humanav::robot::StepRange& b) {
+    return a.x_min == b.x_min && a.x_max == b.x_max && a.y_min == b.y_min && a.y_max == b.y_max &&
+           a.theta_min == b.theta_min && a.theta_max == b.theta_max && a.mirror_theta == b.mirror_theta;
+  };
+  EXPECT_TRUE(same(planner.planar, engine.planar));
+  EXPECT_TRUE(same(planner.t_step, engine.t_step));
+  for (const auto* special : {&engine.over, &engine.onto, &engine.down}) EXPECT_TRUE(same(planner.special, *special));
+  EXPECT_DOUBLE_EQ(planner.special_height, engine.onto.height_max);
+  EXPECT_DOUBLE_EQ(-planner.special_height, engine.down.height_min);
+  EXPECT_DOUBLE_EQ(planner.foot_length, engine.footprint.length);
+  EXPECT_DOUBLE_EQ(planner.foot_width, engine.footprint.width);
+  EXPECT_DOUBLE_EQ(planner.foot_center_x, engine.footprint.center_x);
+  EXPECT_DOUBLE_EQ(planner.foot_clearance, engine.foot_clearance);
+  // and the same verdict on a step the controller clips (footprints overlap)
+  const Pose2 overlapping{0.0, 0.085, 0.0};
+  humanav::sim::RelativeFootstep step;
+  step.swing_foot = humanav::robot::Foot::left;
+  step.action = humanav::sim::FootstepAction::planar;
+  step.displacement = overlapping;
+  EXPECT_EQ(footprints_overlap(overlapping, planner), humanav::sim::footprints_overlap(step, engine));
+  EXPECT_TRUE(footprints_overlap(overlapping, planner));
 }

@@ -2,42 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace humanav::footstep_planner {
 namespace {
 
-using Eigen::Vector2d;
-
-std::string cm(double metres) {
-  std::ostringstream s;
-  s.precision(3);
-  s << metres * 100 << " cm";
-  return s.str();
-}
-
-std::string rad(double r) {
-  std::ostringstream s;
-  s.precision(3);
-  s << r << " rad";
-  return s.str();
-}
-
-std::optional<std::string> outside(const char* what, double value, double lo, double hi, std::string (*unit)(double)) {
-  if (value >= lo - 1e-9 && value <= hi + 1e-9) return std::nullopt;
-  return std::string(what) + " " + unit(value) + " outside [" + unit(lo) + ", " + unit(hi) + "]";
-}
-
-std::array<Vector2d, 4> corners(const EngineLimits& l, const Pose2& at, double grow) {
-  const double hx = 0.5 * l.foot_length + grow, hy = 0.5 * l.foot_width + grow;
-  const double c = std::cos(at.theta), s = std::sin(at.theta);
-  const double local[4][2] = {{l.foot_center_x - hx, -hy}, {l.foot_center_x + hx, -hy},
-                              {l.foot_center_x + hx, hy}, {l.foot_center_x - hx, hy}};
-  std::array<Vector2d, 4> out;
-  for (int i = 0; i < 4; ++i)
-    out[i] = Vector2d(at.x + c * local[i][0] - s * local[i][1], at.y + s * local[i][0] + c * local[i][1]);
-  return out;
-}
 
 // The nao.md reference steps (swing relative to the right stance foot). Steps 5 and 6 overlap the
 // URDF's centred foot boxes; the controller would move them outward by 0.2 and 1.3 cm
@@ -71,39 +39,18 @@ const char* context_name(Context c) {
 }
 
 bool footprints_overlap(const Pose2& outward, const EngineLimits& limits) {
-  const double half = 0.5 * limits.foot_clearance;
-  const auto a = corners(limits, {}, half), b = corners(limits, outward, half);
-  // Separating axis test of two convex quadrilaterals.
-  for (const auto* quad : {&a, &b})
-    for (int i = 0; i < 4; ++i) {
-      const Vector2d edge = (*quad)[(i + 1) % 4] - (*quad)[i];
-      const Vector2d axis(-edge.y(), edge.x());
-      double a_min = 1e9, a_max = -1e9, b_min = 1e9, b_max = -1e9;
-      for (const auto& p : a) a_min = std::min(a_min, axis.dot(p)), a_max = std::max(a_max, axis.dot(p));
-      for (const auto& p : b) b_min = std::min(b_min, axis.dot(p)), b_max = std::max(b_max, axis.dot(p));
-      if (a_max < b_min || b_max < a_min) return false;
-    }
-  return true;
+  return robot::footprints_overlap(outward, limits.footprint(), limits.foot_clearance);
 }
 
 std::optional<std::string> limit_violation(ActionKind kind, const Pose2& d, const EngineLimits& limits) {
-  const StepRange& r = limits.range(kind);
   const std::string action = kind_name(kind);
-  if (auto v = outside("forward displacement", d.x, r.x_min, r.x_max, cm)) return action + " step: " + *v;
-  if (auto v = outside("lateral separation", d.y, r.y_min, r.y_max, cm)) return action + " step: " + *v;
-  const double theta = r.mirror_theta ? std::abs(d.theta) : d.theta;
-  if (auto v = outside(r.mirror_theta ? "|rotation|" : "rotation", theta, r.theta_min, r.theta_max, rad))
-    return action + " step: " + *v;
+  if (auto v = robot::step_range_violation(limits.range(kind), d)) return action + " step: " + *v;
   if (footprints_overlap(d, limits)) return action + " step: the footprints would overlap (the controller would clip it)";
   return std::nullopt;
 }
 
 bool within_limits(ActionKind kind, const Pose2& d, const EngineLimits& limits) {
-  const StepRange& r = limits.range(kind);
-  const double theta = r.mirror_theta ? std::abs(d.theta) : d.theta, e = 1e-9;
-  if (d.x < r.x_min - e || d.x > r.x_max + e || d.y < r.y_min - e || d.y > r.y_max + e) return false;
-  if (theta < r.theta_min - e || theta > r.theta_max + e) return false;
-  return !footprints_overlap(d, limits);
+  return robot::within_step_range(limits.range(kind), d) && !footprints_overlap(d, limits);
 }
 
 Context ActionSet::context_after(const Action& a) {

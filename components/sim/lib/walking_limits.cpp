@@ -1,60 +1,12 @@
 #include <humanav/sim/walking_limits.hpp>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <sstream>
 
 namespace humanav::sim {
 namespace {
 
-using Eigen::Vector2d;
-
-std::string cm(double metres) {
-  std::ostringstream s;
-  s.precision(3);
-  s << metres * 100 << " cm";
-  return s.str();
-}
-
-std::string rad(double r) {
-  std::ostringstream s;
-  s.precision(3);
-  s << r << " rad";
-  return s.str();
-}
-
 bool is_special(FootstepAction a) { return a != FootstepAction::planar; }
-
-/// Corners of a footprint placed at (x, y, theta), grown by `grow` on each side.
-std::array<Vector2d, 4> corners(const Footprint& f, const geometry::Pose2& at, double grow) {
-  const double hx = 0.5 * f.length + grow, hy = 0.5 * f.width + grow;
-  const double c = std::cos(at.theta), s = std::sin(at.theta);
-  std::array<Vector2d, 4> out;
-  const double local[4][2] = {{f.center_x - hx, -hy}, {f.center_x + hx, -hy}, {f.center_x + hx, hy}, {f.center_x - hx, hy}};
-  for (int i = 0; i < 4; ++i)
-    out[i] = Vector2d(at.x + c * local[i][0] - s * local[i][1], at.y + s * local[i][0] + c * local[i][1]);
-  return out;
-}
-
-/// Separating axis test of two convex quadrilaterals.
-bool quads_overlap(const std::array<Vector2d, 4>& a, const std::array<Vector2d, 4>& b) {
-  for (const auto* quad : {&a, &b})
-    for (int i = 0; i < 4; ++i) {
-      const Vector2d edge = (*quad)[(i + 1) % 4] - (*quad)[i];
-      const Vector2d axis(-edge.y(), edge.x());
-      double a_min = 1e9, a_max = -1e9, b_min = 1e9, b_max = -1e9;
-      for (const auto& p : a) a_min = std::min(a_min, axis.dot(p)), a_max = std::max(a_max, axis.dot(p));
-      for (const auto& p : b) b_min = std::min(b_min, axis.dot(p)), b_max = std::max(b_max, axis.dot(p));
-      if (a_max < b_min || b_max < a_min) return false;
-    }
-  return true;
-}
-
-std::optional<std::string> outside(const char* what, double value, double lo, double hi, std::string (*unit)(double)) {
-  if (value >= lo - 1e-9 && value <= hi + 1e-9) return std::nullopt;
-  return std::string(what) + " " + unit(value) + " outside [" + unit(lo) + ", " + unit(hi) + "]";
-}
 
 }  // namespace
 
@@ -84,22 +36,17 @@ std::optional<std::string> step_limit_violation(const RelativeFootstep& step, st
   const StepRange& r = limits.range(step.action);
   const geometry::Pose2 d = outward(step);
   const std::string side = step.swing_foot == Foot::left ? "" : " (mirrored for the right foot)";
-  if (auto v = outside("forward displacement", d.x, r.x_min, r.x_max, cm)) return action + " step: " + *v;
-  if (auto v = outside("lateral separation", d.y, r.y_min, r.y_max, cm)) return action + " step: " + *v + side;
-  const double theta = r.mirror_theta ? std::abs(d.theta) : d.theta;
-  if (auto v = outside(r.mirror_theta ? "|rotation|" : "rotation", theta, r.theta_min, r.theta_max, rad))
-    return action + " step: " + *v + side;
+  if (auto v = robot::step_range_violation(r, d)) return action + " step: " + *v + side;
   const bool level = r.height_min == 0.0 && r.height_max == 0.0;
   if (level && std::abs(step.height) > limits.height_tolerance)
-    return action + " step: height " + cm(step.height) + " given, but only onto/down steps change height";
+    return action + " step: height " + robot::format_cm(step.height) + " given, but only onto/down steps change height";
   if (!level)
-    if (auto v = outside("height", step.height, r.height_min, r.height_max, cm)) return action + " step: " + *v;
+    if (auto v = robot::height_range_violation(r, step.height)) return action + " step: " + *v;
   return std::nullopt;
 }
 
 bool footprints_overlap(const RelativeFootstep& step, const ControllerLimits& limits) {
-  const double half = 0.5 * limits.foot_clearance;
-  return quads_overlap(corners(limits.footprint, {}, half), corners(limits.footprint, outward(step), half));
+  return robot::footprints_overlap(outward(step), limits.footprint, limits.foot_clearance);
 }
 
 std::optional<RelativeFootstep> clip_foot_collision(const RelativeFootstep& step, const ControllerLimits& limits) {

@@ -16,6 +16,7 @@
 
 #include <humanav/geometry/se3.hpp>
 #include <humanav/robot/odometry.hpp>
+#include <humanav/robot/step_limits.hpp>
 
 #include <array>
 #include <cstdint>
@@ -60,22 +61,20 @@ struct Action {
   double lead_duration = 0;      // special: time of the lead step alone (s)
 };
 
-/// The controller's limits per action (docs/walking.md "Action set and controller limits", a copy
-/// of sim::ControllerLimits so that the planner needs no simulator; test_footstep_actions checks
-/// that the two agree).
-struct StepRange {
-  double x_min, x_max, y_min, y_max, theta_min, theta_max;
-  bool mirror_theta = false;     // T-step: |theta| within the range
-};
+/// The controller's limits per action (docs/walking.md "Action set and controller limits"): the
+/// values of sim::ControllerLimits on the shared robot::StepRange, so that the planner needs no
+/// simulator; test_footstep_planner checks that the two agree.
+using robot::StepRange;
 struct EngineLimits {
-  StepRange planar{-0.04, 0.08, 0.088, 0.16, -0.5, 0.5};
-  StepRange t_step{-0.04, 0.08, 0.088, 0.16, M_PI / 2 - 0.2, M_PI / 2 + 0.2, true};
-  StepRange special{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2};   // over, onto, down
+  StepRange planar{-0.04, 0.08, 0.088, 0.16, -0.5, 0.5, 0.0, 0.0};
+  StepRange t_step{-0.04, 0.08, 0.088, 0.16, M_PI / 2 - 0.2, M_PI / 2 + 0.2, 0.0, 0.0, true};
+  StepRange special{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2, -0.07, 0.07};   // over, onto, down
   double special_height = 0.07;  // |height| of onto / down (thesis 5.4: [-7, 7] cm)
   // Footprint of the URDF foot box in the sole frame (0.16 x 0.088 m, centred 2 cm ahead of the
   // ankle) and the clearance the controller's foot-collision clipping keeps between the feet.
   double foot_length = 0.16, foot_width = 0.088, foot_center_x = 0.02, foot_clearance = 0.001;
 
+  robot::Footprint footprint() const { return {foot_length, foot_width, foot_center_x}; }
   const StepRange& range(ActionKind k) const {
     return k == ActionKind::planar ? planar : k == ActionKind::t_step ? t_step : special;
   }

@@ -6,6 +6,7 @@
 // Limits are stated for a LEFT swing foot relative to the right stance foot (y to the left,
 // "outward"); a right swing foot is checked mirrored: (x, -y, -theta).
 
+#include <humanav/robot/step_limits.hpp>
 #include <humanav/sim/walking_types.hpp>
 
 #include <optional>
@@ -13,19 +14,10 @@
 
 namespace humanav::sim {
 
-/// Admissible range of a step in the outward (left-swing) convention.
-struct StepRange {
-  double x_min, x_max;            // forward (m)
-  double y_min, y_max;            // outward lateral distance between the soles (m)
-  double theta_min, theta_max;    // outward rotation (rad); positive turns the toes away from the stance foot
-  double height_min, height_max;  // landing height relative to the stance sole (m)
-  bool mirror_theta = false;      // also accept -theta (the T-step turns either way)
-};
-
-/// The sole's footprint in the sole frame (URDF foot box: 0.16 x 0.088 m, centred 2 cm ahead).
-struct Footprint {
-  double length = 0.16, width = 0.088, center_x = 0.02;
-};
+// Step ranges and the footprint are the robot's (common/robot step_limits), shared with the
+// footstep planner.
+using robot::Footprint;
+using robot::StepRange;
 
 struct ControllerLimits {
   // The manufacturer controller: 8 cm forward, 4 cm back, 16 cm sideways, |theta| <= 0.5

@@ -1,0 +1,50 @@
+#pragma once
+// The Nao walking controller's step geometry (thesis 5.4, shared/reference/nao.md), shared by the
+// simulator's walking engine (what the robot accepts) and the footstep planner (what it may plan),
+// so that the two cannot disagree. Steps are stated for a LEFT swing foot relative to the right
+// stance foot (y to the left, "outward"); a right swing foot is checked mirrored.
+
+#include <humanav/geometry/se3.hpp>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <optional>
+#include <string>
+
+namespace humanav::robot {
+
+/// Admissible range of a step in the outward (left-swing) convention.
+struct StepRange {
+  double x_min, x_max;            // forward (m)
+  double y_min, y_max;            // outward lateral distance between the soles (m)
+  double theta_min, theta_max;    // outward rotation (rad); positive turns the toes away from the stance foot
+  double height_min, height_max;  // landing height relative to the stance sole (m)
+  bool mirror_theta = false;      // also accept -theta (the T-step turns either way)
+};
+
+/// The sole's footprint in the sole frame (URDF foot box: 0.16 x 0.088 m, centred 2 cm ahead).
+struct Footprint {
+  double length = 0.16, width = 0.088, center_x = 0.02;
+};
+
+/// "3.2 cm", "0.45 rad": units in the reasons a step is refused.
+std::string format_cm(double metres);
+std::string format_rad(double radians);
+
+/// Why the planar part (x, y, theta) of `outward` leaves `range`, e.g. "forward displacement
+/// 9 cm outside [-4 cm, 8 cm]", or nullopt when it is inside.
+std::optional<std::string> step_range_violation(const StepRange& range, const geometry::Pose2& outward);
+/// The same test without the explanation (a planner's inner loop).
+bool within_step_range(const StepRange& range, const geometry::Pose2& outward);
+/// Why `height` leaves [height_min, height_max], or nullopt.
+std::optional<std::string> height_range_violation(const StepRange& range, double height);
+
+/// Corners of `foot` placed at `sole`, grown by `grow` on each side.
+std::array<Eigen::Vector2d, 4> footprint_corners(const Footprint& foot, const geometry::Pose2& sole, double grow);
+
+/// Whether the swing footprint at `outward` overlaps the stance footprint at the origin when both
+/// are grown by half of `clearance` (the controller's foot-collision clipping would then move it).
+bool footprints_overlap(const geometry::Pose2& outward, const Footprint& foot, double clearance);
+
+}  // namespace humanav::robot
