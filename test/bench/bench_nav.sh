@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# ./humanav bench nav [--seed N] [--quick]: camera-based navigation (issue 5, thesis chapter 4).
-#  1. per-update costs (humanav_bench_nav_timing): inserting a 320x240 depth cloud into the local
-#     OctoMap, projection + distance transform, A* across the lab map (thread CPU time, medians);
+# ./humanav bench nav [--seed N] [--quick] [--timing-only]: camera-based navigation (issue 5, thesis chapter 4).
+#  1. per-update costs (humanav_bench_nav_timing): inserting a full 320x240 depth cloud (every
+#     pixel) into the local OctoMap beside OctoMap's insertPointCloud on the same points,
+#     projection + distance transform, A* across the lab map (thread CPU time, medians);
 #  2. the scenarios on the simulator (humanav_nav_scenario, the whole stack of
 #     deploy/manifests/nav_sim.yaml): Scenario 1 (lower level of two_level, map matches),
 #     Scenario 2 (same path, unmapped obstacles), Scenario 3 (two circles on the upper level with an
@@ -9,7 +10,8 @@
 #     walking into the planned path.
 # Writes bench-results/nav.json (per scenario: reached_goal, body_collisions, localization error
 # mean/max; the timings) and bench-results/nav/<run>.png|json|log. --quick: Scenario 1 and the
-# timings only. Exit code 1 when a target is missed.
+# timings only. --timing-only: the per-update costs only (about a minute; prints the table).
+# Exit code 1 when a target is missed.
 set -euo pipefail
 
 ROOT="${HUMANAV_SOURCE_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)}"
@@ -18,13 +20,15 @@ export HUMANAV_SOURCE_DIR="$ROOT" HUMANAV_BIN_DIR="$BIN"
 OUT="$ROOT/bench-results/nav"
 SEED=1
 QUICK=0
+TIMING_ONLY=0
 RTF="${HUMANAV_NAV_REAL_TIME_FACTOR:-1.0}"
 while [ $# -gt 0 ]; do
   case "$1" in
     --seed) SEED="$2"; shift 2 ;;
     --quick) QUICK=1; shift ;;
+    --timing-only) TIMING_ONLY=1; shift ;;
     --real-time-factor) RTF="$2"; shift 2 ;;
-    *) echo "bench nav: unknown argument '$1' (--seed N, --quick, --real-time-factor F)" >&2; exit 2 ;;
+    *) echo "bench nav: unknown argument '$1' (--seed N, --quick, --timing-only, --real-time-factor F)" >&2; exit 2 ;;
   esac
 done
 for exe in humanav_bench_nav_timing humanav_nav_scenario humanav_nav_summary humanav_scene_to_octomap humanav_launch \
@@ -34,12 +38,14 @@ done
 mkdir -p "$OUT"
 
 echo "[bench nav] per-update costs (two_level_cluttered, 40 clouds, one core)" >&2
-taskset -c 0 "$BIN/humanav_bench_nav_timing" --clouds 40 --json "$OUT/timing.json" >"$OUT/timing.txt"
-taskset -c 0 "$BIN/humanav_bench_nav_timing" --clouds 20 --stride 1 --astar-runs 1 --json "$OUT/timing_full.json" \
-  >"$OUT/timing_full.txt"
-# The full-resolution insertion joins the main timing table.
-full=$(sed -n 's/.*"cloud_insert_ms_median": \([0-9.eE+-]*\).*/\1/p' "$OUT/timing_full.json")
-sed -i "s/^{/{\n  \"cloud_insert_full_ms_median\": ${full:-null},/" "$OUT/timing.json"
+taskset -c 0 "$BIN/humanav_bench_nav_timing" --clouds 40 --stride 1 --json "$OUT/timing.json" >"$OUT/timing.txt"
+rm -f "$OUT/timing_full.json" "$OUT/timing_full.txt"   # stride 1 is the default now: one table
+if [ "$TIMING_ONLY" -eq 1 ]; then
+  cat "$OUT/timing.txt"
+  awk '$1 == "cloud_insert_ms_median" { exit !($2 <= 30) }' "$OUT/timing.txt" || exit 1
+  awk '$1 == "projection_and_distance_transform_ms_median" { exit !($2 <= 10) }' "$OUT/timing.txt" || exit 1
+  exit 0
+fi
 
 echo "[bench nav] static map of two_level (map_server loads it in every run)" >&2
 "$BIN/humanav_scene_to_octomap" two_level -o "$OUT/two_level.bt" >"$OUT/two_level_export.log" 2>&1

@@ -110,9 +110,79 @@ TEST(LocalMap, FarEndpointsOnlyClearSpace) {
   for (double y = -0.2; y <= 0.2; y += 0.02) c.emplace_back(3.0f, static_cast<float>(y), 0.5f);
   map.insert_in_map(c, {0, 0, 0.5}, 0.0);
   EXPECT_EQ(map.tree().search(3.0, 0.0, 0.5), nullptr);   // beyond max_range: untouched
-  const auto* n = map.tree().search(0.99, 0.0, 0.5);
+  EXPECT_EQ(map.tree().search(1.1, 0.0, 0.5), nullptr);
+  // Cleared up to max_range (as OctoMap: the voxel holding the beam's end at max_range is not).
+  const auto* n = map.tree().search(0.95, 0.0, 0.5);
   ASSERT_NE(n, nullptr);
   EXPECT_FALSE(map.tree().isNodeOccupied(n));
+}
+
+/// A depth-camera-like cloud in the map frame: beams from `sensor` over a fan of directions to a
+/// wall, a box and a floor at z = 0, some beyond max_range (open directions), some sharing
+/// endpoint voxels.
+Cloud camera_like_scene(const Eigen::Vector3f& sensor) {
+  Cloud c;
+  for (int v = 0; v < 60; ++v)
+    for (int u = 0; u < 80; ++u) {
+      const Eigen::Vector3f d = Eigen::Vector3f(1.0f, (u - 40) * 0.012f, (v - 30) * 0.012f - 0.25f).normalized();
+      float t = 6.0f;                                          // open space: beyond max_range
+      if (d.z() < 0) t = std::min(t, -sensor.z() / d.z());    // floor
+      t = std::min(t, (2.3f - sensor.x()) / d.x());           // wall at x = 2.3
+      const Eigen::Vector3f p = sensor + t * d;
+      if (std::abs(p.y()) > 0.5f && t > 1.5f && p.x() > 2.0f) t = 6.0f;   // a door: open beyond the wall
+      const Eigen::Vector3f q = sensor + t * d;
+      c.emplace_back(q.x(), q.y(), q.z());
+    }
+  for (int i = 0; i < 200; ++i) c.emplace_back(1.2f + 0.001f * (i % 7), 0.1f + 0.001f * (i % 5), 0.2f);   // shared voxel
+  c.width = static_cast<uint32_t>(c.size());
+  c.height = 1;
+  return c;
+}
+
+/// Leaves of `a` missing in `b` or with other log odds, and the leaf counts.
+size_t differing_leaves(const octomap::OcTree& a, const octomap::OcTree& b) {
+  size_t differing = 0;
+  for (auto it = a.begin_leafs(), end = a.end_leafs(); it != end; ++it) {
+    const auto* n = b.search(it.getKey(), it.getDepth());
+    if (!n || b.nodeHasChildren(n) || std::abs(n->getLogOdds() - it->getLogOdds()) > 1e-6f) ++differing;
+  }
+  return differing;
+}
+
+TEST(LocalMap, EqualsOctomapInsertPointCloudWithoutGround) {
+  // Without a ground plane (floor_z far from the floor) the beam model is OctoMap's
+  // insertPointCloud(discretize, lazy_eval, max_range): the same voxels with the same log odds,
+  // over several clouds from moving sensors with pruning in between (pruned nodes expanded,
+  // clamped voxels left alone).
+  LocalMapOptions o;
+  o.max_range = 3.0;
+  LocalMap map(o);
+  octomap::OcTree reference(o.resolution);
+  reference.setProbHit(map.tree().getProbHit());
+  reference.setProbMiss(map.tree().getProbMiss());
+  reference.setClampingThresMin(o.clamp_min);
+  reference.setClampingThresMax(o.clamp_max);
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3f sensor(0.03f * static_cast<float>(k % 4), 0.011f * k, 0.45f + 0.004f * k);
+    const Cloud c = camera_like_scene(sensor);
+    const auto stats = map.insert_in_map(c, sensor.cast<double>(), -10.0);
+    EXPECT_FALSE(stats.ground_found);
+    octomap::Pointcloud pc;
+    for (const auto& p : c) pc.push_back(p.x, p.y, p.z);
+    reference.insertPointCloud(pc, octomap::point3d(sensor.x(), sensor.y(), sensor.z()), o.max_range, true, true);
+    if (k % 3 == 2) {
+      map.finish_updates();
+      reference.updateInnerOccupancy();
+      reference.prune();
+    }
+  }
+  map.finish_updates();
+  reference.updateInnerOccupancy();
+  reference.prune();
+  EXPECT_GT(reference.getNumLeafNodes(), 10000u);
+  EXPECT_EQ(map.tree().getNumLeafNodes(), reference.getNumLeafNodes());
+  EXPECT_EQ(differing_leaves(reference, map.tree()), 0u);
+  EXPECT_EQ(differing_leaves(map.tree(), reference), 0u);
 }
 
 TEST(LocalMap, InvalidOptionsAreNamed) {

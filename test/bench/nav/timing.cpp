@@ -3,6 +3,9 @@
 // projection (4.4) plus the distance transform, and A* across the lab (4.4). The clouds are the
 // simulator's RGB-D camera while the robot walks and turns in two_level_cluttered, inserted at the
 // camera's true pose (the pose source does not change the cost). Times are thread CPU time.
+// Side by side in the same run: OctoMap's own insertPointCloud (discretize, lazy_eval; every voxel
+// through updateNode) on the same points as the baseline, and the local map without its
+// clamped-free skip to show the skip is exact. --insert-only: just the insertion (quick).
 
 #include <humanav/grid/distance_field.hpp>
 #include <humanav/mapping/local_map.hpp>
@@ -43,6 +46,22 @@ double p90(std::vector<double> v) {
   return v[std::min(v.size() - 1, v.size() * 9 / 10)];
 }
 
+/// The finite points of every stride-th pixel in the map frame, for OctoMap's insertPointCloud.
+octomap::Pointcloud in_map(const pcl::PointCloud<pcl::PointXYZ>& cloud, const geometry::Pose3& map_from_camera,
+                           int stride) {
+  octomap::Pointcloud pc;
+  const Eigen::Matrix3f R = map_from_camera.linear().cast<float>();
+  const Eigen::Vector3f t = map_from_camera.translation().cast<float>();
+  for (uint32_t v = 0; v < cloud.height; v += static_cast<uint32_t>(stride))
+    for (uint32_t u = 0; u < cloud.width; u += static_cast<uint32_t>(stride)) {
+      const auto& p = cloud.at(u, v);
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+      const Eigen::Vector3f q = R * p.getVector3fMap() + t;
+      pc.push_back(q.x(), q.y(), q.z());
+    }
+  return pc;
+}
+
 pcl::PointCloud<pcl::PointXYZ> to_cloud(const cv::Mat& xyz) {
   pcl::PointCloud<pcl::PointXYZ> c(static_cast<uint32_t>(xyz.cols), static_cast<uint32_t>(xyz.rows));
   for (int v = 0; v < xyz.rows; ++v)
@@ -58,7 +77,8 @@ pcl::PointCloud<pcl::PointXYZ> to_cloud(const cv::Mat& xyz) {
 int main(int argc, char** argv) {
   CLI::App app{"humanav_bench_nav_timing: mapping and planning costs per update on one core"};
   std::string scene = "two_level_cluttered", json;
-  int clouds = 60, stride = 2, astar_runs = 15;
+  int clouds = 60, stride = 1, astar_runs = 15;
+  bool insert_only = false;
   double resolution = 0.02, max_range = 4.0;
   app.add_option("--scene", scene, "world");
   app.add_option("--clouds", clouds, "depth clouds to insert");
@@ -67,7 +87,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-range", max_range, "beam length (m)");
   app.add_option("--astar-runs", astar_runs, "A* repetitions");
   app.add_option("--json", json, "write the results here");
+  app.add_flag("--insert-only", insert_only, "time only the insertion (no baselines, projection, A*)");
   CLI11_PARSE(app, argc, argv);
+  if (insert_only) astar_runs = 0;
 
   sim::SimulatorOptions so;
   so.scene = scene;
@@ -83,10 +105,16 @@ int main(int argc, char** argv) {
   lo.pixel_stride = stride;
   lo.max_range = max_range;
   mapping::LocalMap local(lo);
-  // Baseline in the same run: every beam voxel through OctoMap's updateNode (no clamped-free skip).
-  mapping::LocalMapOptions baseline_options = lo;
-  baseline_options.skip_clamped_free = false;
-  mapping::LocalMap baseline(baseline_options);
+  // The clamped-free skip is exact: the same map without it must hold the same leaves.
+  mapping::LocalMapOptions no_skip_options = lo;
+  no_skip_options.skip_clamped_free = false;
+  mapping::LocalMap no_skip(no_skip_options);
+  // Baseline: OctoMap's insertPointCloud with the same model parameters.
+  octomap::OcTree baseline(resolution);
+  baseline.setProbHit(local.tree().getProbHit());
+  baseline.setProbMiss(local.tree().getProbMiss());
+  baseline.setClampingThresMin(lo.clamp_min);
+  baseline.setClampingThresMax(lo.clamp_max);
   double x0, y0, z0, x1, y1, z1;
   static_map->getMetricMin(x0, y0, z0);
   static_map->getMetricMax(x1, y1, z1);
@@ -97,7 +125,8 @@ int main(int argc, char** argv) {
 
   // Walk forward turning slowly: the camera sweeps the lab.
   simulator.command(sim::WalkCommand{1, 0.08, 0.0, 0.15});
-  std::vector<double> insert_ms, baseline_ms, project_ms, dt_ms, points, free_voxels, skipped;
+  std::vector<double> insert_ms, baseline_ms, project_ms, dt_ms, points, free_voxels, skipped, beams, ground_ms, rays_ms,
+      update_ms;
   int inserted = 0;
   while (inserted < clouds) {
     const auto& out = simulator.step();
@@ -106,8 +135,20 @@ int main(int argc, char** argv) {
     double t = cpu_ms();
     const auto s = local.insert(cloud, out.rgbd->world_from_optical, 0.0);
     insert_ms.push_back(cpu_ms() - t);
+    ++inserted;
+    points.push_back(static_cast<double>(s.points));
+    free_voxels.push_back(static_cast<double>(s.free_voxels));
+    skipped.push_back(static_cast<double>(s.clamped_free_skipped));
+    beams.push_back(static_cast<double>(s.beams));
+    ground_ms.push_back(s.ground_ms);
+    rays_ms.push_back(s.rays_ms);
+    update_ms.push_back(s.update_ms);
+    if (insert_only) continue;
+    no_skip.insert(cloud, out.rgbd->world_from_optical, 0.0);
+    const octomap::Pointcloud pc = in_map(cloud, out.rgbd->world_from_optical, stride);
+    const Eigen::Vector3d o = out.rgbd->world_from_optical.translation();
     t = cpu_ms();
-    baseline.insert(cloud, out.rgbd->world_from_optical, 0.0);
+    baseline.insertPointCloud(pc, octomap::point3d(o.x(), o.y(), o.z()), max_range, true, true);
     baseline_ms.push_back(cpu_ms() - t);
     t = cpu_ms();
     const grid::Grid2D& g = projection.update();
@@ -115,14 +156,10 @@ int main(int argc, char** argv) {
     t = cpu_ms();
     grid::DistanceField field(g);
     dt_ms.push_back(cpu_ms() - t);
-    points.push_back(static_cast<double>(s.points));
-    free_voxels.push_back(static_cast<double>(s.free_voxels));
-    skipped.push_back(static_cast<double>(s.clamped_free_skipped));
-    ++inserted;
   }
   // The skip is exact: both trees hold the same leaves with the same log odds.
   size_t leaves = 0, mismatches = 0;
-  for (auto it = baseline.tree().begin_leafs(), end = baseline.tree().end_leafs(); it != end; ++it, ++leaves) {
+  for (auto it = no_skip.tree().begin_leafs(), end = no_skip.tree().end_leafs(); it != end; ++it, ++leaves) {
     const octomap::OcTreeNode* n = local.tree().search(it.getKey());
     if (!n || std::abs(n->getLogOdds() - it->getLogOdds()) > 1e-6f) ++mismatches;
   }
@@ -150,10 +187,14 @@ int main(int argc, char** argv) {
       {"cloud_insert_ms_p90", p90(insert_ms)},
       {"cloud_insert_baseline_ms_median", median(baseline_ms)},
       {"cloud_insert_speedup_vs_baseline", median(baseline_ms) / median(insert_ms)},
-      {"leaves_differing_from_baseline", static_cast<double>(mismatches)},
+      {"leaves_differing_without_clamped_free_skip", static_cast<double>(mismatches)},
       {"cloud_points_used_median", median(points)},
       {"cloud_free_voxels_median", median(free_voxels)},
       {"cloud_clamped_free_skipped_median", median(skipped)},
+      {"cloud_beams_median", median(beams)},
+      {"cloud_insert_ground_plane_ms_median", median(ground_ms)},
+      {"cloud_insert_rays_ms_median", median(rays_ms)},
+      {"cloud_insert_voxel_updates_ms_median", median(update_ms)},
       {"projection_ms_median", median(project_ms)},
       {"distance_transform_ms_median", median(dt_ms)},
       {"projection_and_distance_transform_ms_median", median(projection_dt_ms)},
@@ -170,6 +211,7 @@ int main(int argc, char** argv) {
       {"target_cloud_insert_ms", 30.0},
       {"target_projection_and_distance_transform_ms", 10.0},
       {"target_astar_lab_ms", 50.0}};
+  for (auto it = results.begin(); it != results.end();) it = std::isfinite(it->second) ? std::next(it) : results.erase(it);
   std::cout << std::fixed << std::setprecision(2);
   for (const auto& [k, v] : results) std::cout << std::setw(48) << std::left << k << v << "\n";
   if (!json.empty()) {

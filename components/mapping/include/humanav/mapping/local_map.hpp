@@ -22,7 +22,7 @@ struct LocalMapOptions {
   double clamp_min = 0.12;         // clamping thresholds (probabilities) keep the map responsive (4.1)
   double clamp_max = 0.97;
   double max_range = 4.0;          // m: farther endpoints only clear space up to here
-  int pixel_stride = 2;            // use every n-th pixel of an organized cloud in both directions
+  int pixel_stride = 1;            // use every n-th pixel of an organized cloud in both directions (1: all)
   int ground_fit_stride = 4;       // RANSAC on every n-th point; all points are classified against the plane
   bool discretize = true;          // one beam per endpoint voxel (as OctoMap's computeDiscreteUpdate)
   bool skip_clamped_free = true;   // skip free updates of voxels at the lower clamp (exact; false: baseline)
@@ -36,6 +36,8 @@ struct InsertStats {
   size_t free_voxels = 0;     // voxels updated as free
   size_t occupied_voxels = 0; // voxels updated as occupied
   size_t clamped_free_skipped = 0;  // of the free ones: already at the lower clamp, tree not touched
+  size_t beams = 0;           // beams traced (one per endpoint voxel when discretize)
+  double ground_ms = 0, rays_ms = 0, update_ms = 0;   // thread CPU time of the three steps
 };
 
 class LocalMap {
@@ -58,23 +60,39 @@ class LocalMap {
   /// Updates inner nodes and prunes (insertions leave that for later): call before serialising
   /// the tree or querying inner nodes. Leaves are always up to date.
   void finish_updates();
-  const octomap::OcTree& tree() const { return *tree_; }
+  const octomap::OcTree& tree() const;
   const LocalMapOptions& options() const { return options_; }
 
  private:
-  LocalMapOptions options_;
+  class Tree;
   class KeyBitmap;
   class ClampedFree;
   struct Beam {
     octomap::OcTreeKey end;
+    octomap::point3d end_point;   // where the beam ends (the endpoint voxel's centre when discretize)
     bool hit, ground;
   };
-  std::unique_ptr<octomap::OcTree> tree_;
+  void collect_beams(const pcl::PointCloud<pcl::PointXYZ>& cloud, const octomap::point3d& sensor,
+                     const pointcloud::GroundPlane& ground, double floor_z, InsertStats& stats);
+  void trace_beams(const octomap::point3d& sensor, const octomap::OcTreeKey& sensor_key, InsertStats& stats);
+  void update_voxels(InsertStats& stats);
+
+  LocalMapOptions options_;
+  std::unique_ptr<Tree> tree_;
   std::unique_ptr<KeyBitmap> bitmap_;
   std::unique_ptr<ClampedFree> clamped_free_;
   VoxelObserver observer_;
-  std::vector<Beam> beams_;   // reused between insertions
-  octomap::KeyRay ray_;
+  // Reused between insertions (no per-cloud allocation once they have grown).
+  std::vector<Beam> beams_;
+  std::vector<uint64_t> far_keys_;
+  struct PendingUpdate {
+    octomap::OcTreeKey key;
+    float update;
+    octomap::OcTreeNode* node;
+    bool unchanged;
+  };
+  std::vector<PendingUpdate> batch_;
+  pcl::PointCloud<pcl::PointXYZ> in_map_, ground_sample_;
   bool inner_stale_ = false;
 };
 
