@@ -3,7 +3,7 @@
 // error of every recovered parameter against the simulator's true robot. Prints a table, writes
 // bench-results/calibration.json and the PNG plots beside it (Figs. 2.4-2.7).
 //
-//   humanav_bench_calibration [--seed N] [--postures 400] [--json out.json]
+//   humanav_bench_calibration [--seed N] [--postures 1200] [--json out.json]
 //                             [--save-database db.txt | --load-database db.txt] [--quick]
 #include "cross_validation.hpp"
 #include "database.hpp"
@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 namespace cal = humanav::calibration;
 namespace bench = humanav::calibration::bench;
@@ -159,7 +160,8 @@ int main(int argc, char** argv) {
   bench::CrossValidationOptions cv;
   std::string json = "bench-results/calibration.json", save, load;
   double camera_hz = 4.0;   // fewer renders while moving: the rendering dominates the recording
-  bool quick = false;
+  bool quick = false, record_only = false;
+  double iid_noise_px = 0;
   app.add_option("--seed", seed, "simulator seed: draws the true robot (and the pool)");
   app.add_option("--postures", record.postures, "database size, shared by the four end effectors (thesis: 3000)");
   app.add_option("--folds", cv.folds, "cross-validation folds")->check(CLI::Range(2, 20));
@@ -169,7 +171,12 @@ int main(int argc, char** argv) {
   app.add_option("--save-database", save, "write the recorded database here");
   app.add_option("--load-database", load, "evaluate this database instead of recording one");
   app.add_option("--images", record.images, "hand images kept for the camera-only mode (0: none)");
+  app.add_flag("--record-only", record_only, "record (and --save-database) only, no evaluation");
+  app.add_option("--iid-noise", iid_noise_px,
+                 "diagnostic: replace every measurement by the true projection plus i.i.d. Gaussian noise of this "
+                 "RMS (px), to separate the selection from the detector's and encoders' posture-dependent errors");
   app.add_flag("--quick", quick, "skip the index comparison and the arms/legs experiment");
+  auto* postures_option = app.get_option("--postures");
   CLI11_PARSE(app, argc, argv);
   cv.seed = seed;
   cv.compare_indices = cv.parts = !quick;
@@ -191,6 +198,7 @@ int main(int argc, char** argv) {
   if (!load.empty()) {
     db = bench::load_database(load, model);
     if (db.seed != seed) std::fprintf(stderr, "[bench calibration] warning: %s was recorded with seed %lu\n", load.c_str(), db.seed);
+    if (postures_option->count() > 0) db = bench::subsample(db, record.postures, static_cast<int>(model.end_effectors().size()));
   } else {
     std::fprintf(stderr, "[bench calibration] recording %d postures (seed %lu)\n", record.postures, seed);
     if (record.images > 0) {
@@ -204,6 +212,15 @@ int main(int argc, char** argv) {
               db.entries.size(), db.count(0), db.count(1), db.count(2), db.count(3), db.attempted, db.sim_seconds,
               db.wall_seconds);
   for (const auto& [reason, n] : db.skipped) std::printf("  skipped %d: %s\n", n, reason.c_str());
+  if (record_only) return 0;
+  if (iid_noise_px > 0) {
+    std::mt19937_64 rng(seed * 7 + 3);
+    std::normal_distribution<double> noise(0.0, iid_noise_px / std::sqrt(2.0));
+    for (auto& e : db.entries)
+      e.observation.pixel = cal::predict(model, truth, e.observation.end_effector, e.observation.joints) +
+                            Eigen::Vector2d(noise(rng), noise(rng));
+    std::printf("diagnostic: measurements replaced by the true projection + i.i.d. noise of %.3f px RMS\n", iid_noise_px);
+  }
 
   // Camera-only mode on the rendered photos of the hand boards (what `humanav calibrate-camera
   // <folder> --board 4x3 --square 0.006` does).
@@ -254,6 +271,8 @@ int main(int argc, char** argv) {
                 mean(r.arms_all_rmse), curve_mean(r.arms_od, 25), curve_mean(r.arms_random, 25), mean(r.legs_all_rmse),
                 curve_mean(r.legs_od, 25), curve_mean(r.legs_random, 25));
   }
+  std::printf("  error against the true projection: O_D 25 observations %.3f px RMS, all training %.3f px\n",
+              mean(r.od_25_truth_rms_px), mean(r.training_truth_rms_px));
   std::printf("  outliers of 60:");
   for (size_t k = 0; k < r.huber.sizes.size(); ++k)
     std::printf(" %d: Huber %.3f / quadratic %.2f;", r.huber.sizes[k], r.huber.mean(k), r.quadratic.mean(k));
@@ -337,7 +356,9 @@ int main(int argc, char** argv) {
     << ",\n  \"select_pool_size\": " << r.training_sizes.front()
     << ",\n  \"rmse_all_training_px\": " << json_number(all) << ",\n  \"rmse_25_od_px\": " << json_number(od25)
     << ",\n  \"rmse_25_random_px\": " << json_number(random25) << ",\n  \"rmse_initial_px\": " << json_number(r.initial_rmse)
-    << ",\n  \"rmse_60_od_px\": " << json_number(r.final_rmse_60) << ",\n  \"curves\": {\"od\": " << json_curve(r.od)
+    << ",\n  \"rmse_60_od_px\": " << json_number(r.final_rmse_60)
+    << ",\n  \"truth_error_25_od_px\": " << json_number(mean(r.od_25_truth_rms_px))
+    << ",\n  \"truth_error_training_px\": " << json_number(mean(r.training_truth_rms_px)) << ",\n  \"curves\": {\"od\": " << json_curve(r.od)
     << ", \"random\": " << json_curve(r.random);
   for (size_t i = 1; i < r.indices.size() && !quick; ++i) j << ", \"" << r.indices[i].name << "\": " << json_curve(r.indices[i]);
   if (!quick)

@@ -126,6 +126,14 @@ std::vector<Observation> corrupted(std::vector<Observation> observations, int k,
   return observations;
 }
 
+/// RMS distance of the observations from the true robot's projection (grading only).
+double truth_rms_px(const CalibrationModel& model, const CalibrationParameters& truth,
+                    const std::vector<Observation>& observations) {
+  double squared = 0;
+  for (const auto& o : observations) squared += (o.pixel - predict(model, truth, o.end_effector, o.joints)).squaredNorm();
+  return std::sqrt(squared / std::max<size_t>(observations.size(), 1));
+}
+
 void log(const CrossValidationOptions& o, const char* what, int fold, double seconds) {
   if (o.progress) std::fprintf(stderr, "[bench calibration] fold %d: %s (%.0f s)\n", fold + 1, what, seconds);
 }
@@ -251,6 +259,8 @@ CrossValidationResult cross_validate(const CalibrationModel& model, const Calibr
     r.select_25_cpu_s.push_back(cpu);
     validated(model, initial, pick(split.training, od_order, 25), split.validation, solve_options(whole), &estimate);
     errors.od_25 = parameter_errors(model, estimate, truth);
+    r.od_25_truth_rms_px.push_back(truth_rms_px(model, truth, pick(split.training, od_order, 25)));
+    r.training_truth_rms_px.push_back(truth_rms_px(model, truth, split.training));
     const auto od_60 = pick(split.training, od_order, 60);
     cpu = thread_cpu_seconds();
     const CalibrationResult fit_60 = calibrate(model, od_60, initial, solve_options(whole));

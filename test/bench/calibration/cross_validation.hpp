@@ -64,6 +64,9 @@ struct CrossValidationResult {
   std::vector<FoldErrors> errors;    // against the true robot
   std::vector<double> solve_60_cpu_s, select_25_cpu_s;
   std::vector<int> training_sizes;
+  /// Detector + encoder error (against the true projection) of the 25 O_D-selected and of all
+  /// training observations, per fold: whether the selection favours noisier observations.
+  std::vector<double> od_25_truth_rms_px, training_truth_rms_px;
   double initial_rmse = 0;           // nominal model on all validation postures
   double final_rmse_60 = 0;          // O_D 60 on validation, all folds pooled
 };

@@ -163,6 +163,16 @@ Database record_database(sim::Simulator& simulator, const CalibrationModel& mode
   return db;
 }
 
+Database subsample(const Database& db, int postures, int end_effectors) {
+  const int per_chain = (postures + end_effectors - 1) / end_effectors;
+  Database out = db;
+  out.entries.clear();
+  std::vector<int> kept(end_effectors, 0);
+  for (const auto& e : db.entries)
+    if (kept.at(e.observation.end_effector)++ < per_chain) out.entries.push_back(e);
+  return out;
+}
+
 void save_database(const Database& db, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path);

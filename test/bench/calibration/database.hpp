@@ -40,7 +40,8 @@ struct Database {
 };
 
 struct RecordOptions {
-  int postures = 400;                   // measured postures, shared equally by the end effectors
+  int postures = 1200;                  // measured postures, shared equally by the end effectors
+                                        // (thesis: 3000; 1200 gives Algorithm 1 a pool of 960)
   double pool_reserve = 2.0;            // pool per end effector = reserve x wanted (detections fail)
   MotionConfig motion{2.0, 0.3, 1e-3, true};   // brisk, like the contract test
   SettleConfig settle;
@@ -55,6 +56,11 @@ struct RecordOptions {
 /// Records the database with the in-process simulator (its seed draws the true robot).
 Database record_database(sim::Simulator& simulator, const CalibrationModel& model, const CalibrationParameters& initial,
                          const RecordOptions& options);
+
+/// The first `postures` / (number of end effectors) entries of each end effector, in recording
+/// order: a smaller database drawn from the same true robot (a recording of that size would
+/// differ only in which pool postures it drew).
+Database subsample(const Database& db, int postures, int end_effectors);
 
 /// Plain-text save and load (to re-run the evaluation without recording again).
 void save_database(const Database& db, const std::string& path);
