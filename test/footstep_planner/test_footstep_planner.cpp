@@ -267,3 +267,109 @@ TEST(FootstepActions, EngineLimitsAgreeWithTheWalkingController) {
   EXPECT_EQ(footprints_overlap(overlapping, planner), humanav::sim::footprints_overlap(step, engine));
   EXPECT_TRUE(footprints_overlap(overlapping, planner));
 }
+
+namespace {
+
+/// A 1 x 1 m map with relief (random boxes), some unknown cells and an origin off the grids.
+TerrainMap rough_map(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  TerrainMap m = TerrainMap::flat(1.0, 1.0, 0.004, 0.0013, -0.0021);
+  for (int i = 0; i < 12; ++i) {
+    const double x = 0.1 + 0.8 * u(rng), y = 0.1 + 0.8 * u(rng);
+    m.fill_box(x, y, x + 0.02 + 0.15 * u(rng), y + 0.02 + 0.15 * u(rng), i % 4 == 0 ? std::nanf("") : static_cast<float>(0.1 * u(rng)));
+  }
+  return m;
+}
+
+}  // namespace
+
+// The search's footprint check reads row spans with per-row block extrema and caches nothing
+// across maps; it must see exactly the cells the plain row scan sees, and those must be the
+// cells whose centres lie in the grown foot box.
+TEST(Terrain, FootprintSupportWithTheIndexMatchesTheCellScan) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  const EngineLimits limits;
+  int compared = 0, uneven = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    const TerrainMap map = rough_map(rng);
+    const TerrainIndex index(map);
+    for (int i = 0; i < 400; ++i) {
+      const Pose2 sole{0.15 + 0.7 * u(rng), 0.15 + 0.7 * u(rng), M_PI * (2 * u(rng) - 1)};
+      const auto fast = footprint_support(map, sole, limits, 0.004, &index);
+      const auto plain = footprint_support(map, sole, limits, 0.004);
+      // brute force: every cell whose centre is inside the grown box
+      FootprintSupport brute;
+      brute.top = -1e9, brute.bottom = 1e9;
+      const double c = std::cos(sole.theta), s = std::sin(sole.theta);
+      const double cx = sole.x + c * limits.foot_center_x, cy = sole.y + s * limits.foot_center_x;
+      for (int iy = 0; iy < map.height; ++iy)
+        for (int ix = 0; ix < map.width; ++ix) {
+          const double dx = map.centre_x(ix) - cx, dy = map.centre_y(iy) - cy;
+          if (std::abs(c * dx + s * dy) > 0.084 || std::abs(-s * dx + c * dy) > 0.048 || std::isnan(map.at(ix, iy))) continue;
+          brute.top = std::max<double>(brute.top, map.at(ix, iy)), brute.bottom = std::min<double>(brute.bottom, map.at(ix, iy));
+          ++brute.known;
+        }
+      ASSERT_EQ(plain.known, brute.known) << "sole " << sole.x << " " << sole.y << " " << sole.theta;
+      if (brute.known == 0) continue;
+      EXPECT_DOUBLE_EQ(plain.top, brute.top);
+      EXPECT_DOUBLE_EQ(plain.bottom, brute.bottom);
+      if (fast.top != fast.bottom || plain.top != plain.bottom) ++uneven;
+      // a box without relief is accepted whole (its known count is the bounding box's)
+      EXPECT_GT(fast.known, 0);
+      EXPECT_NEAR(fast.top, plain.top, 1e-6);
+      EXPECT_NEAR(fast.bottom, plain.bottom, 1e-6);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 1000);
+  EXPECT_GT(uneven, 100);   // the relief was actually exercised
+}
+
+// The IHM test skips blocks of cells by bounds on the terrain near them; a bound below the true
+// maximum would miss collisions.
+TEST(Terrain, TileBoundsAreNeverBelowTheTerrain) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  const TerrainMap map = rough_map(rng);
+  const TerrainIndex index(map);
+  for (int i = 0; i < 300; ++i) {
+    const double x = u(rng), y = u(rng), r = 0.01 + 0.3 * u(rng);
+    float top = -std::numeric_limits<float>::infinity();
+    for (int iy = 0; iy < map.height; ++iy)
+      for (int ix = 0; ix < map.width; ++ix)
+        if (std::hypot(map.centre_x(ix) - x, map.centre_y(iy) - y) <= r && !std::isnan(map.at(ix, iy))) top = std::max(top, map.at(ix, iy));
+    EXPECT_GE(index.top_near(x, y, r), top);
+    EXPECT_GE(index.top_within(x, y, r), top);
+    EXPECT_GE(index.top_near_coarse(x, y, r), top);
+  }
+}
+
+// The search looks up where each action lands from a state on the grid (per heading bin); the
+// lookup must agree with snapping the step from scratch, which is what a state just off the
+// grid gets.
+TEST(Planner, TabulatedLandingsAgreeWithSnappingFromScratch) {
+  const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
+  const TerrainMap flat = TerrainMap::flat(2.0, 2.0, 0.004);
+  const TerrainIndex index(flat);
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> cell(60, 140), bin(0, 71);
+  const double step = 2 * M_PI / 72;
+  int same = 0, total = 0;
+  for (int i = 0; i < 300; ++i) {
+    const double theta = (bin(rng) - 36 + 0.5) * step;
+    const FootState on{{cell(rng) * 0.01, cell(rng) * 0.01, theta}, i % 2 ? Foot::left : Foot::right, i % 3 ? Context::forward : Context::t_posture, 0};
+    FootState off = on;
+    off.sole.x += 1e-7, off.sole.y -= 1e-7;
+    for (int a : planner.actions().allowed(on.context)) {
+      const auto t = planner.successor(flat, index, on, a), u = planner.successor(flat, index, off, a);
+      ASSERT_EQ(t.has_value(), u.has_value()) << "action " << a;
+      if (!t) continue;
+      ++total;
+      same += std::hypot(t->to.sole.x - u->to.sole.x, t->to.sole.y - u->to.sole.y) < 1e-9 &&
+              std::abs(std::remainder(t->to.sole.theta - u->to.sole.theta, 2 * M_PI)) < 1e-9;
+    }
+  }
+  EXPECT_GT(total, 1000);
+  EXPECT_EQ(same, total);
+}

@@ -52,6 +52,8 @@ void InverseHeightmap::update_bounds() {
     const auto ka = block_of(a), kb = block_of(b);
     return ka != kb ? ka < kb : a.min_z < b.min_z;
   });
+  min_z = std::numeric_limits<float>::infinity();
+  for (const auto& c : cells) min_z = std::min(min_z, c.min_z);
   groups.clear();
   for (uint32_t i = 0; i < cells.size();) {
     uint32_t j = i;
@@ -70,12 +72,25 @@ void InverseHeightmap::update_bounds() {
 
 bool InverseHeightmap::collides(const TerrainMap& map, const TerrainIndex& index, const Pose2& stance, double stance_z,
                                 bool left_stance) const {
-  const double c = std::cos(stance.theta), s = std::sin(stance.theta), mirror = left_stance ? -1.0 : 1.0;
+  return collides(map, index, stance, std::cos(stance.theta), std::sin(stance.theta), stance_z, left_stance);
+}
+
+bool InverseHeightmap::collides(const TerrainMap& map, const TerrainIndex& index, const Pose2& stance, double c,
+                                double s, double stance_z, bool left_stance) const {
+  const double mirror = left_stance ? -1.0 : 1.0;
   const double inv = 1.0 / map.resolution;
+  {  // the whole IHM above everything near it (coarse tiles): nothing to read
+    const double cy = mirror * centre_y;
+    if (min_z + stance_z > index.top_near_coarse(stance.x + c * centre_x - s * cy, stance.y + s * centre_x + c * cy, radius))
+      return false;
+  }
   for (const Group& g : groups) {
     const double gy = mirror * g.centre_y;
-    const float top = index.top_near(stance.x + c * g.centre_x - s * gy, stance.y + s * g.centre_x + c * gy, g.radius);
-    if (g.min_z + stance_z > top) continue;   // the whole block is above the terrain near it
+    const double gx = stance.x + c * g.centre_x - s * gy, gyy = stance.y + s * g.centre_x + c * gy;
+    // the whole block is above the terrain near it: first the one-lookup bound, then the tight one
+    if (g.min_z + stance_z > index.top_near(gx, gyy, g.radius)) continue;
+    const float top = index.top_within(gx, gyy, g.radius);
+    if (g.min_z + stance_z > top) continue;
     for (uint32_t i = g.begin; i < g.end; ++i) {
       const Cell& cell = cells[i];
       const double body = cell.min_z + stance_z;

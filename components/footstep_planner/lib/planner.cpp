@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <ctime>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -24,12 +26,6 @@ std::string fmt_cm(double m) {
 }
 
 using Clock = std::chrono::steady_clock;
-
-// (5.5) with the highest terrain near the IHM as the early stop: on flat ground nothing is read.
-bool collides(const InverseHeightmap& ihm, const TerrainMap& map, const TerrainIndex& summary, const FootState& from) {
-  const bool left = from.stance == Foot::left;
-  return ihm.collides(map, summary, from.sole, from.z, left);
-}
 
 }  // namespace
 
@@ -94,83 +90,290 @@ std::optional<std::string> FootstepPlanner::standing_problem(const TerrainMap& m
   return std::nullopt;
 }
 
-std::optional<Transition> FootstepPlanner::successor(const TerrainMap& map, const TerrainIndex& summary,
-                                                     const FootState& from, int index, std::string* why) const {
+// Per heading bin (theta_k = (k - bins / 2 + 0.5) * step, the bins the search snaps to): cos / sin
+// and, for a stance on the state grid, where every action lands after snapping (the nearest grid
+// point within the controller's limits, snap_within_limits). A state on the grid has its sole at
+// (ix, iy) * cell, so the landing is (ix + dx, iy + dy) * cell: the search looks it up.
+struct FootstepPlanner::Tables {
+  struct Landing {
+    int dx = 0, dy = 0, bin = 0;
+    bool ok = false;
+  };
+  double cell = 0, step = 0;
+  int bins = 0, actions = 0;
+  std::vector<double> cos_t, sin_t, theta;
+  std::vector<Landing> landing;   // [(bin * 2 + swing is left) * actions + action]: planar / T landing, special lead
+  std::vector<Landing> trail;     // special: the trail foot from a lead sole in `bin`, the same layout
+  const Landing& at(const std::vector<Landing>& v, int bin, Foot swing, int action) const {
+    return v[(static_cast<size_t>(bin) * 2 + (swing == Foot::left)) * actions + action];
+  }
+  int bin_of(double theta_snapped) const {
+    const int b = static_cast<int>(std::lround(theta_snapped / step - 0.5));
+    return ((b + bins / 2) % bins + bins) % bins;
+  }
+};
+
+struct FootstepPlanner::GridPose {
+  int ix = 0, iy = 0, bin = 0;
+};
+
+struct FootstepPlanner::Move {
+  FootState to;
+  Pose2 lead;               // special actions: the lead sole
+  double z_lead = 0, dz = 0;
+  GridPose grid;            // of `to` (always on the grid: every landing is snapped)
+};
+
+// The support under a landing depends on the landing pose alone (the foot box is symmetric), and
+// the search reaches each landing from many states: computed once per plan. A dense array over
+// the state grid, allocated zeroed by calloc (untouched pages cost nothing); none for huge maps.
+struct FootstepPlanner::SupportCache {
+  struct Entry {
+    float top, bottom;
+    int32_t known_plus_one;   // 0: not computed yet
+  };
+  SupportCache(const TerrainMap& map, double cell, int bins) : bins_(bins) {
+    x0_ = static_cast<int>(std::floor(map.origin_x / cell)) - 2, y0_ = static_cast<int>(std::floor(map.origin_y / cell)) - 2;
+    nx_ = static_cast<int>(std::ceil(map.max_x() / cell)) + 2 - x0_, ny_ = static_cast<int>(std::ceil(map.max_y() / cell)) + 2 - y0_;
+    const size_t n = static_cast<size_t>(nx_) * ny_ * bins_;
+    if (n * sizeof(Entry) <= (size_t{256} << 20)) entries_.reset(static_cast<Entry*>(std::calloc(n, sizeof(Entry))));
+  }
+  Entry* find(int ix, int iy, int bin) {
+    if (!entries_ || ix < x0_ || iy < y0_ || ix >= x0_ + nx_ || iy >= y0_ + ny_) return nullptr;
+    return &entries_.get()[(static_cast<size_t>(iy - y0_) * nx_ + (ix - x0_)) * bins_ + bin];
+  }
+
+ private:
+  struct Free {
+    void operator()(Entry* p) const { std::free(p); }
+  };
+  std::unique_ptr<Entry, Free> entries_;
+  int x0_ = 0, y0_ = 0, nx_ = 0, ny_ = 0, bins_ = 0;
+};
+
+std::shared_ptr<const FootstepPlanner::Tables> FootstepPlanner::tables() const {
+  std::lock_guard<std::mutex> lock(tables_mutex_);
+  if (tables_ && tables_->cell == options_.cell && tables_->bins == options_.angle_bins) return tables_;
+  auto t = std::make_shared<Tables>();
+  t->cell = options_.cell, t->bins = options_.angle_bins, t->step = 2 * M_PI / options_.angle_bins;
+  t->actions = static_cast<int>(actions_.size());
+  for (int k = 0; k < t->bins; ++k) {
+    t->theta.push_back((k - t->bins / 2 + 0.5) * t->step);
+    t->cos_t.push_back(std::cos(t->theta.back()));
+    t->sin_t.push_back(std::sin(t->theta.back()));
+  }
+  t->landing.resize(static_cast<size_t>(t->bins) * 2 * t->actions);
+  t->trail.resize(t->landing.size());
+  auto landing = [&](const Pose2& stance, Foot swing, const Pose2& outward, ActionKind kind) {
+    Tables::Landing l;
+    if (auto c = snap_within_limits(stance, swing, outward, kind)) {
+      l.ok = true;
+      l.dx = static_cast<int>(std::lround(c->x / t->cell)), l.dy = static_cast<int>(std::lround(c->y / t->cell));
+      l.bin = t->bin_of(c->theta);
+    }
+    return l;
+  };
+  for (int k = 0; k < t->bins; ++k)
+    for (Foot swing : {Foot::right, Foot::left})
+      for (const Action& a : actions_.actions()) {
+        const Pose2 origin{0, 0, t->theta[k]};
+        const size_t i = (static_cast<size_t>(k) * 2 + (swing == Foot::left)) * t->actions + a.index;
+        t->landing[i] = landing(origin, swing, is_macro(a.kind) ? a.lead : a.step, a.kind);
+        if (is_macro(a.kind)) t->trail[i] = landing(origin, swing, a.trail, a.kind);
+      }
+  tables_ = t;
+  return t;
+}
+
+namespace {
+
+// The state grid coordinates of a sole that lies on it (the start states usually do not).
+bool on_grid(const FootState& s, double cell, double step, int bins, int& ix, int& iy, int& bin) {
+  const double gx = s.sole.x / cell, gy = s.sole.y / cell, gb = wrap(s.sole.theta) / step - 0.5;
+  if (std::abs(gx - std::round(gx)) > 1e-6 || std::abs(gy - std::round(gy)) > 1e-6 || std::abs(gb - std::round(gb)) > 1e-6)
+    return false;
+  ix = static_cast<int>(std::lround(gx)), iy = static_cast<int>(std::lround(gy));
+  bin = ((static_cast<int>(std::lround(gb)) + bins / 2) % bins + bins) % bins;
+  return true;
+}
+
+}  // namespace
+
+bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, const TerrainIndex& summary,
+                               const FootState& from, const GridPose* grid, int index, Move& out, std::string* why,
+                               SupportCache* cache) const {
   const Action& a = actions_[index];
   const Foot swing = other_foot(from.stance);
-  auto fail = [&](const std::string& reason) -> std::optional<Transition> {
-    if (why) *why = a.name + ": " + reason;
-    return std::nullopt;
+  // Explanations are only built when asked for: the search rejects most successors.
+  auto fail = [&](auto&& reason) {
+    if (why) *why = a.name + ": " + reason();
+    return false;
   };
-  auto support_at = [&](const Pose2& sole, double reference_z, double& z) -> std::optional<std::string> {
-    const auto s = footprint_support(map, sole, limits_, options_.footprint_grow, &summary);
-    if (!s.flat(options_.flatness)) return "footprint not flat (" + fmt_cm(s.top - s.bottom) + ")";
+  // Where the foot lands: the tabulated landing from a grid state, else snapped here.
+  auto place = [&](const std::vector<Tables::Landing>& table, const GridPose* g, const Pose2& stance, Foot foot,
+                   const Pose2& outward, GridPose& landed, Pose2& pose) {
+    if (g) {
+      const auto& l = tables.at(table, g->bin, foot, index);
+      if (!l.ok) return false;
+      landed = {g->ix + l.dx, g->iy + l.dy, l.bin};
+    } else {
+      const auto c = snap_within_limits(stance, foot, outward, a.kind);
+      if (!c) return false;
+      landed = {static_cast<int>(std::lround(c->x / tables.cell)), static_cast<int>(std::lround(c->y / tables.cell)), tables.bin_of(c->theta)};
+    }
+    pose = {landed.ix * tables.cell, landed.iy * tables.cell, tables.theta[landed.bin]};
+    return true;
+  };
+  auto support_at = [&](const Pose2& sole, const GridPose& at, double reference_z, double& z, std::string& bad) {
+    FootprintSupport s;
+    auto* cached = cache ? cache->find(at.ix, at.iy, at.bin) : nullptr;
+    if (cached && cached->known_plus_one > 0) {
+      s.top = cached->top, s.bottom = cached->bottom, s.known = cached->known_plus_one - 1;
+    } else {
+      s = footprint_support(map, sole, limits_, options_.footprint_grow, &summary);
+      if (cached) *cached = {static_cast<float>(s.top), static_cast<float>(s.bottom), s.known + 1};
+    }
+    if (!s.flat(options_.flatness)) {
+      if (why) bad = "footprint not flat (" + fmt_cm(s.top - s.bottom) + ")";
+      return false;
+    }
     z = s.known ? s.top : reference_z;   // unknown: free, level
-    return std::nullopt;
+    return true;
   };
+  const double c = grid ? tables.cos_t[grid->bin] : std::cos(from.sole.theta);
+  const double s = grid ? tables.sin_t[grid->bin] : std::sin(from.sole.theta);
+  auto body_collides = [&](const InverseHeightmap& ihm) {   // (5.5), blocks above the terrain skipped
+    return ihm.collides(map, summary, from.sole, c, s, from.z, from.stance == Foot::left);
+  };
+  std::string bad;
+  if (!is_macro(a.kind)) {
+    Pose2 landing;
+    if (!place(tables.landing, grid, from.sole, swing, a.step, out.grid, landing))
+      return fail([] { return std::string("outside the controller's limits on the state grid"); });
+    double z = 0;
+    if (!support_at(landing, out.grid, from.z, z, bad)) return fail([&] { return bad; });
+    const double dz = z - from.z;
+    if (dz < a.dz_min || dz > a.dz_max) return fail([&] { return "height difference " + fmt_cm(dz) + " (eq. 5.4)"; });
+    const InverseHeightmap* ihm = ihms_.find({index, from.context, 0});
+    if (!ihm) return fail([] { return std::string("no inverse heightmap"); });
+    if (body_collides(*ihm)) return fail([] { return std::string("body collides (eq. 5.5)"); });
+    out.to = {landing, swing, ActionSet::context_after(a), z};
+    out.dz = dz;
+    return true;
+  }
+  GridPose lead_grid;
+  if (!place(tables.landing, grid, from.sole, swing, a.lead, lead_grid, out.lead))
+    return fail([] { return std::string("lead step outside the controller's limits on the state grid"); });
+  if (!support_at(out.lead, lead_grid, from.z, out.z_lead, bad)) return fail([&] { return "lead " + bad; });
+  const double dz = out.z_lead - from.z;
+  if (dz < a.dz_min || dz > a.dz_max) return fail([&] { return "lead height difference " + fmt_cm(dz) + " (eq. 5.4)"; });
+  Pose2 trail;
+  if (!place(tables.trail, &lead_grid, out.lead, from.stance, a.trail, out.grid, trail))
+    return fail([] { return std::string("trail step outside the controller's limits on the state grid"); });
+  double z_trail = 0;
+  if (!support_at(trail, out.grid, out.z_lead, z_trail, bad)) return fail([&] { return "trail " + bad; });
+  if (std::abs(z_trail - out.z_lead) > actions_[0].dz_max)
+    return fail([&] { return "trail lands " + fmt_cm(z_trail - out.z_lead) + " off the lead"; });
+  const InverseHeightmap* ihm = ihms_.find({index, Context::t_posture, height_bin(a.kind, dz)});
+  if (!ihm) return fail([] { return std::string("no inverse heightmap"); });
+  if (body_collides(*ihm)) return fail([] { return std::string("body collides (eq. 5.5)"); });
+  out.to = {trail, from.stance, Context::together, z_trail};
+  out.dz = dz;
+  return true;
+}
+
+std::optional<Transition> FootstepPlanner::expand(const Tables& tables, const TerrainMap& map, const TerrainIndex& summary,
+                                                  const FootState& from, int index, std::string* why) const {
+  GridPose g;
+  const bool grid = on_grid(from, tables.cell, tables.step, tables.bins, g.ix, g.iy, g.bin);
+  Move m;
+  if (!try_move(tables, map, summary, from, grid ? &g : nullptr, index, m, why)) return std::nullopt;
+  const Action& a = actions_[index];
   Transition t;
   t.from = from;
+  t.to = m.to;
   t.action = index;
-  if (!is_macro(a.kind)) {
-    const auto landing = snap_within_limits(from.sole, swing, a.step, a.kind);
-    if (!landing) return fail("outside the controller's limits on the state grid");
-    double z = 0;
-    if (auto bad = support_at(*landing, from.z, z)) return fail(*bad);
-    const double dz = z - from.z;
-    if (dz < a.dz_min || dz > a.dz_max) return fail("height difference " + fmt_cm(dz) + " (eq. 5.4)");
-    const InverseHeightmap* ihm = ihms_.find({index, from.context, 0});
-    if (!ihm) return fail("no inverse heightmap");
-    if (collides(*ihm, map, summary, from)) return fail("body collides (eq. 5.5)");
-    t.to = {*landing, swing, ActionSet::context_after(a), z};
-    t.steps.push_back({swing, *landing, z, a.kind, index, 0.0});
-    return t;
+  if (is_macro(a.kind)) {
+    t.steps.push_back({other_foot(from.stance), m.lead, m.z_lead, a.kind, index, a.kind == ActionKind::over ? 0.0 : m.dz});
+    t.steps.push_back({from.stance, m.to.sole, m.to.z, a.kind, index, 0.0});
+  } else {
+    t.steps.push_back({m.to.stance, m.to.sole, m.to.z, a.kind, index, 0.0});
   }
-  const auto lead = snap_within_limits(from.sole, swing, a.lead, a.kind);
-  if (!lead) return fail("lead step outside the controller's limits on the state grid");
-  double z_lead = 0;
-  if (auto bad = support_at(*lead, from.z, z_lead)) return fail("lead " + *bad);
-  const double dz = z_lead - from.z;
-  if (dz < a.dz_min || dz > a.dz_max) return fail("lead height difference " + fmt_cm(dz) + " (eq. 5.4)");
-  const auto trail = snap_within_limits(*lead, from.stance, a.trail, a.kind);
-  if (!trail) return fail("trail step outside the controller's limits on the state grid");
-  double z_trail = 0;
-  if (auto bad = support_at(*trail, z_lead, z_trail)) return fail("trail " + *bad);
-  if (std::abs(z_trail - z_lead) > actions_[0].dz_max) return fail("trail lands " + fmt_cm(z_trail - z_lead) + " off the lead");
-  const InverseHeightmap* ihm = ihms_.find({index, Context::t_posture, height_bin(a.kind, dz)});
-  if (!ihm) return fail("no inverse heightmap");
-  if (collides(*ihm, map, summary, from)) return fail("body collides (eq. 5.5)");
-  t.to = {*trail, from.stance, Context::together, z_trail};
-  t.steps.push_back({swing, *lead, z_lead, a.kind, index, a.kind == ActionKind::over ? 0.0 : dz});
-  t.steps.push_back({from.stance, *trail, z_trail, a.kind, index, 0.0});
   return t;
+}
+
+std::optional<Transition> FootstepPlanner::successor(const TerrainMap& map, const TerrainIndex& summary,
+                                                     const FootState& from, int index, std::string* why) const {
+  return expand(*tables(), map, summary, from, index, why);
 }
 
 namespace {
 
 struct Node {
   FootState state;
+  int ix = 0, iy = 0, bin = 0;
+  bool grid = false;
   double g = kInf, h = 0;
-  int parent = -1;
+  int parent = -1, action = -1;
+  int edges_begin = -1, edges_count = 0;   // its successors, once expanded
   int closed_in = -1;      // ARA* iteration that expanded it
   bool open = false, incons = false;
-  Transition via;          // how it was reached (parent -> this)
 };
 
-uint64_t key_of(const FootState& s, const PlannerOptions& o) {
-  const int64_t ix = static_cast<int64_t>(std::floor(s.sole.x / o.cell)) + 32768;
-  const int64_t iy = static_cast<int64_t>(std::floor(s.sole.y / o.cell)) + 32768;
-  const double step = 2 * M_PI / o.angle_bins;
-  const int64_t it = (static_cast<int64_t>(std::floor(wrap(s.sole.theta) / step)) + o.angle_bins) % o.angle_bins;
-  return (static_cast<uint64_t>(ix & 0xffff) << 32) | (static_cast<uint64_t>(iy & 0xffff) << 16) |
-         (static_cast<uint64_t>(it & 0xff) << 8) | (static_cast<uint64_t>(s.stance == Foot::left) << 4) |
-         static_cast<uint64_t>(s.context);
+uint64_t key_of(int ix, int iy, int bin, Foot stance, Context context) {
+  return (static_cast<uint64_t>((ix + 32768) & 0xffff) << 32) | (static_cast<uint64_t>((iy + 32768) & 0xffff) << 16) |
+         (static_cast<uint64_t>(bin & 0xff) << 8) | (static_cast<uint64_t>(stance == Foot::left) << 4) |
+         static_cast<uint64_t>(context);
 }
+
+/// Open-addressing hash from packed state keys to node indices (the search's visited set).
+class StateIndex {
+ public:
+  explicit StateIndex(size_t capacity = 1 << 16) { rehash(capacity); }
+  /// The node of `key`, inserting `fresh` when it is new; second: inserted.
+  std::pair<int, bool> find_or_insert(uint64_t key, int fresh) {
+    if (2 * (size_ + 1) > keys_.size()) rehash(2 * keys_.size());
+    for (size_t i = slot(key);; i = (i + 1) & mask_) {
+      if (keys_[i] == kEmpty) {
+        keys_[i] = key, values_[i] = fresh, ++size_;
+        return {fresh, true};
+      }
+      if (keys_[i] == key) return {values_[i], false};
+    }
+  }
+
+ private:
+  static constexpr uint64_t kEmpty = ~0ull;
+  size_t slot(uint64_t key) const { return (key * 0x9E3779B97F4A7C15ull) >> shift_; }
+  void rehash(size_t capacity) {
+    std::vector<uint64_t> keys(capacity, kEmpty);
+    std::vector<int> values(capacity, -1);
+    keys.swap(keys_), values.swap(values_);
+    mask_ = capacity - 1;
+    shift_ = 64 - static_cast<int>(std::log2(static_cast<double>(capacity)));
+    size_ = 0;
+    for (size_t i = 0; i < keys.size(); ++i)
+      if (keys[i] != kEmpty) find_or_insert(keys[i], values[i]);
+  }
+  std::vector<uint64_t> keys_;
+  std::vector<int> values_;
+  size_t mask_ = 0, size_ = 0;
+  int shift_ = 48;
+};
 
 }  // namespace
 
 PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, const Pose2& goal) const {
+  // Wall time (the node's deadline), or the thread's CPU time for benchmarks on a shared machine.
+  auto cpu_now = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  };
+  const bool cpu = options_.cpu_time_limit;
   const auto t0 = Clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  const double cpu0 = cpu ? cpu_now() : 0.0;
+  auto elapsed = [&] { return cpu ? cpu_now() - cpu0 : std::chrono::duration<double>(Clock::now() - t0).count(); };
   PlanResult result;
   auto finish = [&](PlanStatus s, const std::string& why) {
     result.status = s;
@@ -191,30 +394,38 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
   if (!std::isfinite(dijkstra.distance(start.x, start.y)))
     return finish(PlanStatus::goal_invalid, "goal unreachable: no traversable connection from the start in the heightmap");
   const TerrainIndex summary(map);
-  auto h_of = [&](const FootState& s) {
-    const Pose2 c = centre_of(s);
+  const auto table_ptr = tables();
+  const Tables& tables = *table_ptr;
+  // the robot centre beside the stance sole
+  auto centre = [&](const Node& n) -> Pose2 {
+    if (!n.grid) return centre_of(n.state);
+    const double o = n.state.stance == Foot::right ? kHalfSeparation : -kHalfSeparation;
+    return {n.state.sole.x - tables.sin_t[n.bin] * o, n.state.sole.y + tables.cos_t[n.bin] * o, n.state.sole.theta};
+  };
+  auto h_of = [&](const Node& n) {
+    const Pose2 c = centre(n);
     const double d = options_.heuristic == HeuristicKind::euclidean
                          ? std::max(0.0, std::hypot(c.x - goal.x, c.y - goal.y) - tol)
                          : dijkstra.distance(c.x, c.y);
     return d / heuristic_.v_max;
   };
-  auto is_goal = [&](const FootState& s) {
-    if (s.context == Context::t_posture) return false;
-    const Pose2 c = centre_of(s);
+  auto is_goal = [&](const Node& n) {
+    if (n.state.context == Context::t_posture) return false;
+    const Pose2 c = centre(n);
     return std::hypot(c.x - goal.x, c.y - goal.y) <= tol && std::abs(wrap(c.theta - goal.theta)) <= options_.goal_yaw_tolerance;
   };
 
   std::vector<Node> nodes;
-  std::unordered_map<uint64_t, int> index;
+  StateIndex index;
   nodes.reserve(1 << 16);
-  index.reserve(1 << 16);
   for (Foot f : {Foot::right, Foot::left}) {
     Node n;
     n.state = {geometry::compose(start, {0, f == Foot::right ? -kHalfSeparation : kHalfSeparation, 0}), f, Context::together, start_z};
+    n.grid = on_grid(n.state, tables.cell, tables.step, tables.bins, n.ix, n.iy, n.bin);
     n.g = 0;
-    n.h = h_of(n.state);
+    n.h = h_of(n);
     result.start_states.push_back(n.state);
-    index[key_of(n.state, options_)] = static_cast<int>(nodes.size());
+    if (n.grid) index.find_or_insert(key_of(n.ix, n.iy, n.bin, n.state.stance, n.state.context), static_cast<int>(nodes.size()));
     nodes.push_back(n);
   }
   using Entry = std::tuple<double, double, int>;   // f, g at push, node
@@ -227,48 +438,65 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
   for (int i = 0; i < static_cast<int>(nodes.size()); ++i) push(i);
   int best_goal = -1;
   for (int i = 0; i < static_cast<int>(nodes.size()); ++i)
-    if (is_goal(nodes[i].state)) best_goal = i;
+    if (is_goal(nodes[i])) best_goal = i;
   bool timed_out = false;
   const double limit = options_.time_limit;
+  Move move;
+  SupportCache supports(map, tables.cell, tables.bins);
+  // successors of expanded states, reused by the later ARA* iterations (the map does not change)
+  std::vector<int> edge_target;
+  std::vector<uint8_t> edge_action;
   for (int iteration = 0;; ++iteration) {
     // ImprovePath (Likhachev et al. 2004)
     while (!open.empty()) {
       const auto [f, g_push, i] = open.top();
       if (best_goal >= 0 && nodes[best_goal].g <= f) break;
       open.pop();
-      Node& n = nodes[i];
-      if (!n.open || g_push != n.g) continue;   // stale entry
-      n.open = false;
-      n.closed_in = iteration;
+      if (!nodes[i].open || g_push != nodes[i].g) continue;   // stale entry
+      nodes[i].open = false;
+      nodes[i].closed_in = iteration;
       if ((++result.expansions & 31) == 0 && limit > 0 && elapsed() > limit) {
         timed_out = true;
         break;
       }
-      const FootState from = n.state;
-      const double g = n.g;
-      for (int a : actions_.allowed(from.context)) {
-        auto t = successor(map, summary, from, a);
-        if (!t) continue;
+      const double g = nodes[i].g;
+      auto relax = [&](int j, int a, const FootState* to) {
         const double g_new = g + actions_[a].duration;
-        const uint64_t k = key_of(t->to, options_);
-        auto [it, inserted] = index.try_emplace(k, static_cast<int>(nodes.size()));
-        if (inserted) {
-          Node m;
-          m.state = t->to;
-          m.h = h_of(m.state);
-          nodes.push_back(std::move(m));
-        }
-        const int j = it->second;
         Node& s = nodes[j];
-        if (g_new >= s.g || !std::isfinite(s.h)) continue;
+        if (g_new >= s.g || !std::isfinite(s.h)) return;
         s.g = g_new;
         s.parent = i;
-        s.state = t->to;
-        s.via = std::move(*t);
-        if (is_goal(s.state) && (best_goal < 0 || s.g < nodes[best_goal].g)) best_goal = j;
+        s.action = a;
+        if (to) s.state = *to;
+        if (is_goal(s) && (best_goal < 0 || s.g < nodes[best_goal].g)) best_goal = j;
         if (s.closed_in != iteration) push(j);
         else if (!s.incons) s.incons = true;
+      };
+      if (nodes[i].edges_begin >= 0) {   // expanded in an earlier ARA* iteration: its successors are known
+        for (int e = nodes[i].edges_begin; e < nodes[i].edges_begin + nodes[i].edges_count; ++e) relax(edge_target[e], edge_action[e], nullptr);
+        continue;
       }
+      const FootState from = nodes[i].state;
+      const GridPose from_grid{nodes[i].ix, nodes[i].iy, nodes[i].bin};
+      const bool grid = nodes[i].grid;
+      nodes[i].edges_begin = static_cast<int>(edge_target.size());
+      for (int a : actions_.allowed(from.context)) {
+        if (!try_move(tables, map, summary, from, grid ? &from_grid : nullptr, a, move, nullptr, &supports)) continue;
+        const auto [j, inserted] = index.find_or_insert(
+            key_of(move.grid.ix, move.grid.iy, move.grid.bin, move.to.stance, move.to.context), static_cast<int>(nodes.size()));
+        if (inserted) {
+          Node m;
+          m.state = move.to;
+          m.ix = move.grid.ix, m.iy = move.grid.iy, m.bin = move.grid.bin;
+          m.grid = true;
+          m.h = h_of(m);
+          nodes.push_back(m);
+        }
+        edge_target.push_back(j);
+        edge_action.push_back(static_cast<uint8_t>(a));
+        relax(j, a, &move.to);
+      }
+      nodes[i].edges_count = static_cast<int>(edge_target.size()) - nodes[i].edges_begin;
     }
     if (best_goal >= 0 && !timed_out) {
       const double cost = nodes[best_goal].g;
@@ -281,14 +509,14 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
     if (timed_out || eps <= 1.0 || open.empty() || options_.stop_after_first) break;
     // next bound; OPEN u INCONS re-keyed, CLOSED emptied (by the iteration counter)
     eps = eps > 2.0 ? eps - 2.0 : eps > 1.5 ? 1.5 : eps > 1.2 ? 1.2 : eps > 1.1 ? 1.1 : 1.0;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> rekeyed;
+    std::vector<Entry> rekeyed;
     for (int i = 0; i < static_cast<int>(nodes.size()); ++i)
       if (nodes[i].open || nodes[i].incons) {
         nodes[i].open = true;
         nodes[i].incons = false;
-        rekeyed.push({nodes[i].g + eps * nodes[i].h, nodes[i].g, i});
+        rekeyed.push_back({nodes[i].g + eps * nodes[i].h, nodes[i].g, i});
       }
-    open.swap(rekeyed);
+    open = std::priority_queue<Entry, std::vector<Entry>, std::greater<>>(std::greater<>(), std::move(rekeyed));
   }
   if (best_goal < 0) {
     if (timed_out) return finish(PlanStatus::timeout, "no plan within " + std::to_string(limit) + " s");
@@ -299,8 +527,19 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
     result.solutions.push_back({elapsed(), eps, nodes[best_goal].g});
     result.epsilon = eps;
   }
-  for (int i = best_goal; nodes[i].parent >= 0; i = nodes[i].parent) result.transitions.push_back(nodes[i].via);
-  std::reverse(result.transitions.begin(), result.transitions.end());
+  // the path, replayed from the parents (the same deterministic checks)
+  std::vector<int> chain;
+  for (int i = best_goal; nodes[i].parent >= 0; i = nodes[i].parent) chain.push_back(i);
+  FootState from = chain.empty() ? nodes[best_goal].state : nodes[nodes[chain.back()].parent].state;
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+    // forward from the start; a state merged from parents at other heights (footprints with no
+    // known cell take the height of the stance) replays from the state the search kept
+    auto t = expand(tables, map, summary, from, nodes[*it].action, nullptr);
+    if (!t) t = expand(tables, map, summary, nodes[nodes[*it].parent].state, nodes[*it].action, nullptr);
+    if (!t) return finish(PlanStatus::no_path, "internal error: a transition of the plan does not replay");
+    from = t->to;
+    result.transitions.push_back(std::move(*t));
+  }
   result.cost = nodes[best_goal].g;
   return finish(PlanStatus::found, "");
 }
@@ -309,6 +548,7 @@ std::optional<std::string> FootstepPlanner::check_plan(const TerrainMap& map, co
   if (!plan.ok()) return "there is no plan";
   if (auto bad = validate_terrain(map, {}); !bad.empty()) return "heightmap: " + bad;
   const TerrainIndex summary(map);
+  const auto tables_now = tables();
   if (plan.transitions.empty()) return std::nullopt;
   FootState from = plan.transitions.front().from;
   double z = 0;
@@ -319,7 +559,7 @@ std::optional<std::string> FootstepPlanner::check_plan(const TerrainMap& map, co
   for (size_t i = 0; i < plan.transitions.size(); ++i) {
     const auto& expected = plan.transitions[i];
     std::string why;
-    auto t = successor(map, summary, from, expected.action, &why);
+    auto t = expand(*tables_now, map, summary, from, expected.action, &why);
     if (!t) return "step " + std::to_string(i) + ": " + why;
     if (std::hypot(t->to.sole.x - expected.to.sole.x, t->to.sole.y - expected.to.sole.y) > 1e-6)
       return "step " + std::to_string(i) + ": the footstep moved";

@@ -74,10 +74,15 @@ std::string validate_terrain(const TerrainMap& map, const std::vector<float>& va
 }
 
 TerrainIndex::TerrainIndex(const TerrainMap& map, int tile)
-    : map_(map), tile_(tile), tiles_x_((map.width + tile - 1) / tile), tiles_y_((map.height + tile - 1) / tile) {
+    : map_(map), tile_(tile), tiles_x_((map.width + tile - 1) / tile), tiles_y_((map.height + tile - 1) / tile),
+      row_blocks_((map.width + kRowBlock - 1) / kRowBlock) {
+  const float inf = std::numeric_limits<float>::infinity();
   const size_t n = static_cast<size_t>(map.width + 1) * (map.height + 1);
   sum_.assign(n, 0.0), sum_sq_.assign(n, 0.0), count_.assign(n, 0);
-  tile_top_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, -std::numeric_limits<float>::infinity());
+  tile_top_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, -inf);
+  block_top_.assign(static_cast<size_t>(row_blocks_) * map.height, -inf);
+  block_bottom_.assign(block_top_.size(), inf);
+  row_known_.assign(static_cast<size_t>(map.width + 1) * map.height, 0);
   for (int y = 0; y < map.height; ++y)
     for (int x = 0; x < map.width; ++x) {
       const float h = map.at(x, y);
@@ -86,11 +91,60 @@ TerrainIndex::TerrainIndex(const TerrainMap& map, int tile)
       sum_[at(x + 1, y + 1)] = v + sum_[at(x, y + 1)] + sum_[at(x + 1, y)] - sum_[at(x, y)];
       sum_sq_[at(x + 1, y + 1)] = v * v + sum_sq_[at(x, y + 1)] + sum_sq_[at(x + 1, y)] - sum_sq_[at(x, y)];
       count_[at(x + 1, y + 1)] = known + count_[at(x, y + 1)] + count_[at(x + 1, y)] - count_[at(x, y)];
+      const size_t row = static_cast<size_t>(y) * (map.width + 1);
+      row_known_[row + x + 1] = row_known_[row + x] + known;
       if (known) {
         float& t = tile_top_[static_cast<size_t>(y / tile) * tiles_x_ + x / tile];
         t = std::max(t, h);
+        const size_t b = static_cast<size_t>(y) * row_blocks_ + x / kRowBlock;
+        block_top_[b] = std::max(block_top_[b], h);
+        block_bottom_[b] = std::min(block_bottom_[b], h);
       }
     }
+  coarse_x_ = (tiles_x_ + kCoarse - 1) / kCoarse, coarse_y_ = (tiles_y_ + kCoarse - 1) / kCoarse;
+  coarse_top_.assign(static_cast<size_t>(coarse_x_) * coarse_y_, -inf);
+  for (int ty = 0; ty < tiles_y_; ++ty)
+    for (int tx = 0; tx < tiles_x_; ++tx) {
+      float& c = coarse_top_[static_cast<size_t>(ty / kCoarse) * coarse_x_ + tx / kCoarse];
+      c = std::max(c, tile_top_[static_cast<size_t>(ty) * tiles_x_ + tx]);
+    }
+  // Dilated tile maxima (separable max filter): any circle of radius <= kDilation tiles around a
+  // point lies in the (2 kDilation + 1)^2 tiles around the point's tile.
+  std::vector<float> rows(tile_top_.size(), -inf);
+  near_top_.assign(tile_top_.size(), -inf);
+  for (int ty = 0; ty < tiles_y_; ++ty)
+    for (int tx = 0; tx < tiles_x_; ++tx)
+      for (int d = std::max(0, tx - kDilation); d <= std::min(tiles_x_ - 1, tx + kDilation); ++d)
+        rows[static_cast<size_t>(ty) * tiles_x_ + tx] = std::max(rows[static_cast<size_t>(ty) * tiles_x_ + tx], tile_top_[static_cast<size_t>(ty) * tiles_x_ + d]);
+  for (int ty = 0; ty < tiles_y_; ++ty)
+    for (int tx = 0; tx < tiles_x_; ++tx)
+      for (int d = std::max(0, ty - kDilation); d <= std::min(tiles_y_ - 1, ty + kDilation); ++d)
+        near_top_[static_cast<size_t>(ty) * tiles_x_ + tx] = std::max(near_top_[static_cast<size_t>(ty) * tiles_x_ + tx], rows[static_cast<size_t>(d) * tiles_x_ + tx]);
+}
+
+void TerrainIndex::add_row_span(int iy, int ix0, int ix1, FootprintSupport& out) const {
+  const size_t row = static_cast<size_t>(iy) * (map_.width + 1);
+  const int known = row_known_[row + ix1 + 1] - row_known_[row + ix0];
+  if (known == 0) return;
+  out.known += known;
+  auto cell = [&](int ix) {
+    const float h = map_.at(ix, iy);
+    if (std::isnan(h)) return;
+    out.top = std::max(out.top, static_cast<double>(h));
+    out.bottom = std::min(out.bottom, static_cast<double>(h));
+  };
+  const int b0 = (ix0 + kRowBlock - 1) / kRowBlock, b1 = (ix1 + 1) / kRowBlock;   // whole blocks [b0, b1)
+  if (b1 <= b0) {
+    for (int ix = ix0; ix <= ix1; ++ix) cell(ix);
+    return;
+  }
+  for (int ix = ix0; ix < b0 * kRowBlock; ++ix) cell(ix);
+  const size_t blocks = static_cast<size_t>(iy) * row_blocks_;
+  for (int b = b0; b < b1; ++b) {
+    out.top = std::max(out.top, static_cast<double>(block_top_[blocks + b]));
+    out.bottom = std::min(out.bottom, static_cast<double>(block_bottom_[blocks + b]));
+  }
+  for (int ix = b1 * kRowBlock; ix <= ix1; ++ix) cell(ix);
 }
 
 std::optional<FootprintSupport> TerrainIndex::uniform_box(int x0, int y0, int x1, int y1) const {
@@ -111,6 +165,27 @@ std::optional<FootprintSupport> TerrainIndex::uniform_box(int x0, int y0, int x1
 
 float TerrainIndex::top_near(double x, double y, double radius) const {
   const double t = tile_ * map_.resolution;
+  if (radius <= kDilation * t) {
+    const int tx = static_cast<int>(std::floor((x - map_.origin_x) / t)), ty = static_cast<int>(std::floor((y - map_.origin_y) / t));
+    if (tx >= 0 && ty >= 0 && tx < tiles_x_ && ty < tiles_y_) return near_top_[static_cast<size_t>(ty) * tiles_x_ + tx];
+  }
+  return top_within(x, y, radius);
+}
+
+float TerrainIndex::top_near_coarse(double x, double y, double radius) const {
+  const double t = kCoarse * tile_ * map_.resolution;
+  const int x0 = std::max(0, static_cast<int>(std::floor((x - radius - map_.origin_x) / t)));
+  const int x1 = std::min(coarse_x_ - 1, static_cast<int>(std::floor((x + radius - map_.origin_x) / t)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((y - radius - map_.origin_y) / t)));
+  const int y1 = std::min(coarse_y_ - 1, static_cast<int>(std::floor((y + radius - map_.origin_y) / t)));
+  float best = -std::numeric_limits<float>::infinity();
+  for (int ty = y0; ty <= y1; ++ty)
+    for (int tx = x0; tx <= x1; ++tx) best = std::max(best, coarse_top_[static_cast<size_t>(ty) * coarse_x_ + tx]);
+  return best;
+}
+
+float TerrainIndex::top_within(double x, double y, double radius) const {
+  const double t = tile_ * map_.resolution;
   const int x0 = std::max(0, static_cast<int>(std::floor((x - radius - map_.origin_x) / t)));
   const int x1 = std::min(tiles_x_ - 1, static_cast<int>(std::floor((x + radius - map_.origin_x) / t)));
   const int y0 = std::max(0, static_cast<int>(std::floor((y - radius - map_.origin_y) / t)));
@@ -121,6 +196,33 @@ float TerrainIndex::top_near(double x, double y, double radius) const {
   return best;
 }
 
+namespace {
+
+// Cell columns [ix0, ix1] of row iy whose centres lie in the rotated box (centre cx, cy; axes
+// c, s; half sizes hx, hy): the intersection of the two slabs |c dx + s dy| <= hx and
+// |-s dx + c dy| <= hy along the row. False when the row misses the box.
+bool row_span(const TerrainMap& map, int iy, double cx, double cy, double c, double s, double hx, double hy, int& ix0, int& ix1) {
+  const double dy = map.centre_y(iy) - cy;
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  auto slab = [&](double a, double b, double h) {   // |a dx + b| <= h
+    if (std::abs(a) < 1e-12) {
+      if (std::abs(b) > h) lo = 1, hi = 0;
+      return;
+    }
+    double u = (-h - b) / a, v = (h - b) / a;
+    if (u > v) std::swap(u, v);
+    lo = std::max(lo, u), hi = std::min(hi, v);
+  };
+  slab(c, s * dy, hx);
+  slab(-s, c * dy, hy);
+  if (!(lo <= hi)) return false;
+  ix0 = std::max(0, static_cast<int>(std::ceil((cx + lo - map.origin_x) / map.resolution - 0.5)));
+  ix1 = std::min(map.width - 1, static_cast<int>(std::floor((cx + hi - map.origin_x) / map.resolution - 0.5)));
+  return ix0 <= ix1;
+}
+
+}  // namespace
+
 FootprintSupport footprint_support(const TerrainMap& map, const Pose2& sole, const EngineLimits& limits, double grow,
                                    const TerrainIndex* index) {
   const double hx = 0.5 * limits.foot_length + grow, hy = 0.5 * limits.foot_width + grow;
@@ -130,16 +232,18 @@ FootprintSupport footprint_support(const TerrainMap& map, const Pose2& sole, con
   FootprintSupport out;
   out.top = -std::numeric_limits<double>::infinity();
   out.bottom = std::numeric_limits<double>::infinity();
-  const int x0 = std::max(0, map.cell_x(cx - ex)), x1 = std::min(map.width - 1, map.cell_x(cx + ex));
-  const int y0 = std::max(0, map.cell_y(cy - ey)), y1 = std::min(map.height - 1, map.cell_y(cy + ey));
   if (index)
     if (auto uniform = index->uniform_box(map.cell_x(cx - ex), map.cell_y(cy - ey), map.cell_x(cx + ex), map.cell_y(cy + ey)))
       return *uniform;   // no relief anywhere around the sole
+  const int y0 = std::max(0, map.cell_y(cy - ey)), y1 = std::min(map.height - 1, map.cell_y(cy + ey));
   for (int iy = y0; iy <= y1; ++iy) {
-    const double dy = map.centre_y(iy) - cy;
-    for (int ix = x0; ix <= x1; ++ix) {
-      const double dx = map.centre_x(ix) - cx;
-      if (std::abs(c * dx + s * dy) > hx || std::abs(-s * dx + c * dy) > hy) continue;
+    int ix0 = 0, ix1 = -1;
+    if (!row_span(map, iy, cx, cy, c, s, hx, hy, ix0, ix1)) continue;
+    if (index) {
+      index->add_row_span(iy, ix0, ix1, out);
+      continue;
+    }
+    for (int ix = ix0; ix <= ix1; ++ix) {
       const float h = map.at(ix, iy);
       if (std::isnan(h)) continue;   // unknown: free
       out.top = std::max(out.top, static_cast<double>(h));

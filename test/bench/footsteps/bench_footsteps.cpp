@@ -150,6 +150,10 @@ int main(int argc, char** argv) {
   app.add_option("--output", output);
   app.add_option("--cache", cache_dir, "optimal costs per seed are kept here");
   app.add_option("--pictures", pictures, "maps drawn with their plans");
+  bool optimal_only = false, summarize = false, cpu_time = false;
+  app.add_flag("--cpu-time", cpu_time, "limits and times in the planning thread's CPU time (a loaded machine)");
+  app.add_flag("--optimal-only", optimal_only, "only compute the missing optimal costs (A*, eps = 1, --optimal-limit) into the cache");
+  app.add_flag("--summarize", summarize, "no planning: the table from the last run's per-problem results and the cached optimal costs");
   CLI11_PARSE(app, argc, argv);
 
   std::string note;
@@ -157,6 +161,7 @@ int main(int argc, char** argv) {
   std::cout << note << "\n";
   PlannerOptions base;
   base.time_limit = long_limit;
+  base.cpu_time_limit = cpu_time;
   ActionSet::Options planar_opts;
   planar_opts.planar_only = true;
 
@@ -172,16 +177,43 @@ int main(int argc, char** argv) {
   }
 
   std::mt19937 rng(seed);
+  // What the table needs of each run: the first solution's time and the cost held at each limit.
+  struct RunSummary {
+    double first = -1, cost_short = -1, cost_long = -1, epsilon = 0;
+  };
   struct Row {
     Problem p;
     double optimal = -1;
-    std::map<std::string, PlanResult> runs;
+    std::map<std::string, RunSummary> runs;
+  };
+  auto summary_of = [&](const PlanResult& r) {
+    return RunSummary{r.ok() ? r.first_solution_s : -1, cost_at(r, short_limit), cost_at(r, long_limit), r.ok() ? r.epsilon : 0};
   };
   std::vector<Row> rows;
   std::filesystem::create_directories(std::filesystem::path(output).parent_path());
   std::filesystem::create_directories(cache_dir);
   const std::string png_base = output.substr(0, output.rfind('.'));
-  for (int mi = 0; mi < maps; ++mi) {
+  // per-problem results ("map problem" then first, cost at the short / long limit, final eps for
+  // dijkstra, euclid, planar): --summarize rebuilds the table from it with later optimal costs
+  const std::string runs_path = png_base + "_runs_seed" + std::to_string(seed) + "_" + std::to_string(maps) + "x" +
+                                std::to_string(problems) + ".txt";
+  const char* kRuns[] = {"dijkstra", "euclid", "planar"};
+  if (summarize) {
+    std::ifstream in(runs_path);
+    Row row;
+    while (in >> row.p.map >> row.p.index) {
+      for (const char* h : kRuns) {
+        auto& r = row.runs[h];
+        in >> r.first >> r.cost_short >> r.cost_long >> r.epsilon;
+      }
+      auto it = optimal.find({row.p.map, row.p.index});
+      row.optimal = it == optimal.end() ? -1 : it->second;
+      rows.push_back(row);
+    }
+    std::printf("%zu problems read from %s\n", rows.size(), runs_path.c_str());
+  }
+  if (!summarize && !optimal_only) std::ofstream(runs_path, std::ios::trunc);
+  for (int mi = 0; mi < maps && !summarize; ++mi) {
     const TerrainMap map = random_map(rng);
     const FootstepPlanner dijkstra(ActionSet::nao(), ihms, base);
     const auto list = random_problems(map, dijkstra, mi, problems, rng);
@@ -189,52 +221,95 @@ int main(int argc, char** argv) {
     for (const auto& p : list) {
       Row row;
       row.p = p;
-      PlannerOptions o = base;
-      for (auto h : {HeuristicKind::dijkstra, HeuristicKind::euclidean}) {
-        o.heuristic = h;
-        row.runs[heuristic_name(h)] = FootstepPlanner(ActionSet::nao(), ihms, o).plan(map, p.start, p.goal);
-      }
-      o.heuristic = HeuristicKind::dijkstra;
-      row.runs["planar"] = FootstepPlanner(ActionSet::nao(planar_opts), ihms, o).plan(map, p.start, p.goal);
-      if (auto it = optimal.find({mi, p.index}); it != optimal.end()) {
-        row.optimal = it->second;
-      } else {
+      auto astar = [&] {
         PlannerOptions a = base;
         a.initial_epsilon = 1.0;
         a.time_limit = optimal_limit;
         const auto r = FootstepPlanner(ActionSet::nao(), ihms, a).plan(map, p.start, p.goal);
-        row.optimal = r.ok() && r.epsilon == 1.0 ? r.cost : -1;
+        const double cost = r.ok() && r.epsilon == 1.0 ? r.cost : -1;
+        optimal[{mi, p.index}] = cost;
+        std::ofstream(optimal_path, std::ios::app) << mi << " " << p.index << " " << cost << "\n";
+        return cost;
+      };
+      if (optimal_only) {
+        auto it = optimal.find({mi, p.index});
+        const double cost = it != optimal.end() && it->second > 0 ? it->second : astar();
+        std::printf("map %d problem %d optimal %.2f\n", mi, p.index, cost);
+        std::fflush(stdout);
+        continue;
+      }
+      PlannerOptions o = base;
+      std::map<std::string, PlanResult> results;
+      for (auto h : {HeuristicKind::dijkstra, HeuristicKind::euclidean}) {
+        o.heuristic = h;
+        results[heuristic_name(h)] = FootstepPlanner(ActionSet::nao(), ihms, o).plan(map, p.start, p.goal);
+      }
+      o.heuristic = HeuristicKind::dijkstra;
+      results["planar"] = FootstepPlanner(ActionSet::nao(planar_opts), ihms, o).plan(map, p.start, p.goal);
+      for (const char* h : kRuns) row.runs[h] = summary_of(results[h]);
+      // An ARA* run that completed its eps = 1 iteration found the optimal cost (that iteration is
+      // A* with eps = 1, started from the earlier iterations' g-values): no separate A* needed.
+      double completed = -1;
+      for (const char* h : {"dijkstra", "euclid"}) {
+        const auto& r = results[h];
+        if (r.ok() && r.epsilon == 1.0 && (completed < 0 || r.cost < completed)) completed = r.cost;
+      }
+      if (auto it = optimal.find({mi, p.index}); it != optimal.end() && (it->second > 0 || completed < 0)) {
+        row.optimal = it->second;
+      } else if (completed > 0) {
+        row.optimal = completed;
         optimal[{mi, p.index}] = row.optimal;
         std::ofstream(optimal_path, std::ios::app) << mi << " " << p.index << " " << row.optimal << "\n";
+      } else if (optimal_limit > 0) {
+        row.optimal = astar();
       }
-      const auto& d = row.runs["dijkstra"];
-      const auto& e = row.runs["euclid"];
-      std::printf("map %d problem %d  %.2f m  dijkstra %s first %.3f s cost %.2f (%zu states) | euclid %s first %.3f s cost %.2f (%zu states) | planar %s | optimal %.2f\n",
+      {
+        std::ofstream out(runs_path, std::ios::app);
+        out << mi << " " << p.index;
+        for (const char* h : kRuns) {
+          const auto& r = row.runs[h];
+          out << " " << r.first << " " << r.cost_short << " " << r.cost_long << " " << r.epsilon;
+        }
+        out << "\n";
+      }
+      const auto& d = results["dijkstra"];
+      const auto& e = results["euclid"];
+      std::printf("map %d problem %d  %.2f m  dijkstra %s first %.3f s cost %.2f / %.2f eps %.2f (%zu states) | euclid %s first %.3f s cost %.2f / %.2f eps %.2f (%zu states) | planar %s | optimal %.2f\n",
                   mi, p.index, std::hypot(p.goal.x - p.start.x, p.goal.y - p.start.y), status_name(d.status),
-                  d.first_solution_s, d.cost, d.expansions, status_name(e.status), e.first_solution_s, e.cost, e.expansions,
-                  status_name(row.runs["planar"].status), row.optimal);
+                  d.first_solution_s, row.runs["dijkstra"].cost_short, d.cost, d.epsilon, d.expansions, status_name(e.status),
+                  e.first_solution_s, row.runs["euclid"].cost_short, e.cost, e.epsilon, e.expansions,
+                  status_name(results["planar"].status), row.optimal);
       std::fflush(stdout);
       if (mi < pictures) drawn.emplace_back(p, d);
       rows.push_back(std::move(row));
     }
-    if (mi < pictures) draw(map, drawn, png_base + "_map" + std::to_string(mi) + ".png");
+    if (mi < pictures && !optimal_only) draw(map, drawn, png_base + "_map" + std::to_string(mi) + ".png");
   }
+  if (optimal_only) return 0;
 
   // Table 5.1
   std::ostringstream json;
   json << "{\n  \"seed\": " << seed << ",\n  \"problems\": " << rows.size() << ",\n  \"maps\": " << maps << ",\n";
+  json << "  \"clock\": \"" << (cpu_time ? "thread_cpu" : "wall") << "\",\n";
   std::printf("\n%-10s %-6s %-9s %-22s %-20s\n", "heuristic", "limit", "success", "t_first median (mean±sd)", "suboptimality mean±sd");
   for (const char* h : {"dijkstra", "euclid"})
     for (double limit : {long_limit, short_limit}) {
       int solved = 0;
-      std::vector<double> first, ratio;
+      std::vector<double> first, ratio, to_best, bound;
       for (const auto& r : rows) {
         const auto& run = r.runs.at(h);
-        const double c = cost_at(run, limit);
+        const double c = limit == short_limit ? run.cost_short : run.cost_long;
         if (c < 0) continue;
         ++solved;
-        first.push_back(run.first_solution_s);
+        first.push_back(run.first);
         if (r.optimal > 0) ratio.push_back(c / r.optimal);
+        // Without the optimum: the best plan any run found is an upper bound of it (so the ratio
+        // is a lower bound of the suboptimality), ARA*'s last completed eps an upper bound.
+        double best = r.optimal > 0 ? r.optimal : 1e18;
+        for (const char* k : kRuns)
+          if (r.runs.at(k).cost_long > 0) best = std::min(best, r.runs.at(k).cost_long);
+        to_best.push_back(c / best);
+        if (limit == long_limit) bound.push_back(run.epsilon);
       }
       const double rate = rows.empty() ? 0 : static_cast<double>(solved) / rows.size();
       const std::string tag = std::to_string(static_cast<int>(limit)) + "s";
@@ -246,10 +321,14 @@ int main(int argc, char** argv) {
       json << "  \"suboptimality_" << h << "_" << tag << "\": " << mean(ratio) << ",\n";
       json << "  \"suboptimality_sd_" << h << "_" << tag << "\": " << stddev(ratio) << ",\n";
       json << "  \"suboptimality_n_" << h << "_" << tag << "\": " << ratio.size() << ",\n";
+      json << "  \"suboptimality_vs_best_known_" << h << "_" << tag << "\": " << mean(to_best) << ",\n";
+      if (limit == long_limit) json << "  \"epsilon_bound_mean_" << h << "_" << tag << "\": " << mean(bound) << ",\n";
+      std::printf("%-10s %-6s vs best known plan: %.3f±%.3f%s\n", "", "", mean(to_best), stddev(to_best),
+                  limit == long_limit ? (", eps bound mean " + std::to_string(mean(bound))).c_str() : "");
       if (limit == short_limit) json << "  \"median_first_solution_s_" << h << "\": " << median(first) << ",\n";
     }
   int planar_solved = 0;
-  for (const auto& r : rows) planar_solved += cost_at(r.runs.at("planar"), long_limit) >= 0;
+  for (const auto& r : rows) planar_solved += r.runs.at("planar").cost_long >= 0;
   const double planar_rate = rows.empty() ? 0 : static_cast<double>(planar_solved) / rows.size();
   std::printf("planar-only success at %.0f s: %.2f (thesis 0.91)\n", long_limit, planar_rate);
   int optimal_known = 0;

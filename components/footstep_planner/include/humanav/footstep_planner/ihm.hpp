@@ -33,6 +33,7 @@ struct InverseHeightmap {
   std::vector<Group> groups;
   double resolution = 0.004;
   double centre_x = 0, centre_y = 0, radius = 0;   // a circle around every cell (set by update_bounds)
+  float min_z = 0;                                 // the lowest cell (set by update_bounds)
   void update_bounds();
   /// The circle's centre in the map frame for a stance sole there.
   Eigen::Vector2d centre_at(const Pose2& stance, bool left_stance) const;
@@ -44,6 +45,9 @@ struct InverseHeightmap {
   /// The same test skipping blocks above the terrain (TerrainIndex's tile maxima).
   bool collides(const TerrainMap& map, const TerrainIndex& index, const Pose2& stance, double stance_z,
                 bool left_stance) const;
+  /// The same with the stance heading's cosine and sine given (the planner tabulates them per bin).
+  bool collides(const TerrainMap& map, const TerrainIndex& index, const Pose2& stance, double cos_theta,
+                double sin_theta, double stance_z, bool left_stance) const;
   /// The first colliding cell (map frame) for explanations; nullopt when free.
   std::optional<Eigen::Vector3d> first_collision(const TerrainMap& map, const Pose2& stance, double stance_z,
                                                  bool left_stance) const;

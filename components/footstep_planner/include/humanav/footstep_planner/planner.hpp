@@ -9,6 +9,8 @@
 #include <humanav/footstep_planner/ihm.hpp>
 #include <humanav/footstep_planner/terrain.hpp>
 
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +29,7 @@ struct PlannerOptions {
   double goal_yaw_tolerance = 0.35;       // rad
   bool stop_after_first = false;    // return the first solution (no improvement)
   double dijkstra_cell = 0.02;      // m
+  bool cpu_time_limit = false;      // time_limit and the reported times in thread CPU time (benchmarks)
 };
 
 enum class PlanStatus { found, no_path, timeout, map_invalid, start_invalid, goal_invalid };
@@ -99,14 +102,26 @@ class FootstepPlanner {
   static Pose2 centre_of(const FootState& s);
 
  private:
+  struct Tables;   // per heading bin: cos / sin and the snapped landings of every action (planner.cpp)
+  struct Search;
   std::optional<Pose2> snap_within_limits(const Pose2& stance, Foot swing, const Pose2& nominal_outward,
                                           ActionKind kind) const;
+  std::shared_ptr<const Tables> tables() const;
+  struct GridPose;  // a state on the state grid: cell and heading bin
+  struct Move;      // what an action does from a state, without the allocation of a Transition
+  struct SupportCache;   // footprint support per landing on the state grid, for one plan() call
+  bool try_move(const Tables& tables, const TerrainMap& map, const TerrainIndex& summary, const FootState& from,
+                const GridPose* grid, int index, Move& out, std::string* why, SupportCache* cache = nullptr) const;
+  std::optional<Transition> expand(const Tables& tables, const TerrainMap& map, const TerrainIndex& summary,
+                                   const FootState& from, int index, std::string* why) const;
 
   ActionSet actions_;
   const IhmSet& ihms_;
   PlannerOptions options_;
   EngineLimits limits_;
   HeuristicParams heuristic_;
+  mutable std::mutex tables_mutex_;
+  mutable std::shared_ptr<const Tables> tables_;   // rebuilt when options().cell / angle_bins change
 };
 
 }  // namespace humanav::footstep_planner

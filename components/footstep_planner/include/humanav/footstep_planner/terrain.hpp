@@ -13,26 +13,23 @@
 
 namespace humanav::footstep_planner {
 
-/// Row-major heights in the map frame, cell (0, 0) with its corner at (origin_x, origin_y).
-/// NaN = unknown; unknown cells are free (thesis 5.5: the planner plans into unknown areas).
-struct TerrainMap {
-  double resolution = 0.004;
-  int width = 0, height = 0;
-  double origin_x = 0, origin_y = 0;
-  std::vector<float> heights;
-
-  /// The heights of the shared heightmap (common/grid, built by the heightmap component).
+/// The shared heightmap (common/grid HeightGrid: row-major heights in the map frame, cell (0, 0)
+/// with its corner at the origin, NaN = unknown) with the planner's accessors. Unknown cells are
+/// free (thesis 5.5: the planner plans into unknown areas). The planner reads no variances.
+struct TerrainMap : grid::HeightGrid {
+  /// The heights of the shared heightmap (built by the heightmap component); variances dropped.
   static TerrainMap from(const grid::HeightGrid& g);
   static TerrainMap flat(double size_x, double size_y, double resolution, double origin_x = 0, double origin_y = 0);
   bool inside(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < width && iy < height; }
-  int cell_x(double x) const { return static_cast<int>(std::floor((x - origin_x) / resolution)); }
-  int cell_y(double y) const { return static_cast<int>(std::floor((y - origin_y) / resolution)); }
-  double centre_x(int ix) const { return origin_x + (ix + 0.5) * resolution; }
-  double centre_y(int iy) const { return origin_y + (iy + 0.5) * resolution; }
-  float& at(int ix, int iy) { return heights[static_cast<size_t>(iy) * width + ix]; }
-  float at(int ix, int iy) const { return heights[static_cast<size_t>(iy) * width + ix]; }
+  int cell_x(double x) const { return column_of(x); }
+  int cell_y(double y) const { return row_of(y); }
+  double centre_x(int ix) const { return center_x(ix); }
+  double centre_y(int iy) const { return center_y(iy); }
+  float& at(int ix, int iy) { return heights[index(ix, iy)]; }
+  float at(int ix, int iy) const { return heights[index(ix, iy)]; }
   /// The height of the cell under (x, y); NaN when unknown or off the map.
   float height_at(double x, double y) const;
+  /// Whether the world point (x, y) lies on the map (HeightGrid::contains takes cells).
   bool contains(double x, double y) const { return inside(cell_x(x), cell_y(y)); }
   double max_x() const { return origin_x + width * resolution; }
   double max_y() const { return origin_y + height * resolution; }
@@ -64,15 +61,30 @@ class TerrainIndex {
   /// Known-cell count, lowest and highest height in the cell box [x0, x1] x [y0, y1] when the box
   /// has no relief (all known cells equal); nullopt when it has (or the box leaves the map).
   std::optional<FootprintSupport> uniform_box(int x0, int y0, int x1, int y1) const;
-  /// Highest known height within `radius` of (x, y); -inf when none.
+  /// An upper bound of the highest known height within `radius` of (x, y) (the tile maxima that
+  /// the circle touches; one lookup of the dilated tile maxima when the radius fits); -inf when none.
   float top_near(double x, double y, double radius) const;
+  /// The tighter bound: the maxima of exactly the tiles the circle's bounding box touches.
+  float top_within(double x, double y, double radius) const;
+  /// A bound for large circles from the coarse tiles (kCoarse x kCoarse tiles each).
+  float top_near_coarse(double x, double y, double radius) const;
+  /// Adds the known cells ix0..ix1 of row iy to `out` (top, bottom, known) with per-row block
+  /// extrema: a row span costs a few reads instead of one per cell.
+  void add_row_span(int iy, int ix0, int ix1, FootprintSupport& out) const;
+  const TerrainMap& map() const { return map_; }
 
  private:
+  static constexpr int kRowBlock = 8;
+  static constexpr int kDilation = 2;   // near_top_: maxima over (2 kDilation + 1)^2 tiles
   const TerrainMap& map_;
-  int tile_, tiles_x_, tiles_y_;
+  int tile_, tiles_x_, tiles_y_, row_blocks_;
   std::vector<double> sum_, sum_sq_;
   std::vector<int> count_;
-  std::vector<float> tile_top_;
+  static constexpr int kCoarse = 8;
+  int coarse_x_ = 0, coarse_y_ = 0;
+  std::vector<float> tile_top_, near_top_, coarse_top_;
+  std::vector<float> block_top_, block_bottom_;   // per row and block of kRowBlock cells (+-inf: none known)
+  std::vector<int> row_known_;                     // per row, prefix counts of known cells
   size_t at(int x, int y) const { return static_cast<size_t>(y) * (map_.width + 1) + x; }
 };
 
