@@ -40,4 +40,17 @@ void MapPoseTracker::clear() {
   corrections_.clear();
 }
 
+void FeetTracker::add_odometry(Foot stance, const geometry::Pose3& stance_sole_in_odom) {
+  stance_ = stance;
+  soles_[stance == Foot::left ? 0 : 1] = stance_sole_in_odom;
+}
+
+void FeetTracker::assume_together(double separation) {
+  const auto& stance = soles_[stance_ == Foot::left ? 0 : 1];
+  if (!stance) return;
+  geometry::Pose3 beside = geometry::Pose3::Identity();
+  beside.translation().y() = stance_ == Foot::left ? -separation : separation;
+  soles_[stance_ == Foot::left ? 1 : 0] = *stance * beside;
+}
+
 }  // namespace humanav::robot

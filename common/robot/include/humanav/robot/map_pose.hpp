@@ -5,8 +5,10 @@
 // a pose at t is map_from_odom(t) * odom(t), map_from_odom interpolated between estimates and
 // held after the newest one.
 
+#include <humanav/robot/odometry.hpp>
 #include <humanav/robot/state_buffer.hpp>
 
+#include <array>
 #include <cstdint>
 #include <optional>
 
@@ -30,14 +32,38 @@ class MapPoseTracker {
 
   std::optional<int64_t> newest_estimate_stamp() const { return estimates_.newest_stamp(); }
   std::optional<int64_t> newest_odometry_stamp() const { return odometry_.newest_stamp(); }
+  /// map_from_odom at `stamp_ns` (held after the newest estimate); nullopt before the first.
+  std::optional<geometry::Pose3> correction_at(int64_t stamp_ns) const;
   void clear();
 
  private:
-  std::optional<geometry::Pose3> correction_at(int64_t stamp_ns) const;
 
   PoseBuffer odometry_;
   PoseBuffer estimates_;
   PoseBuffer corrections_;   // map_from_odom at the estimates' stamps
+};
+
+/// Both soles in the map frame while the robot walks. FK odometry reports only the stance sole;
+/// the other foot stands where it was when it last was the stance foot (it has not moved since,
+/// unless it is swinging now). Corrections come from a MapPoseTracker (localization or
+/// depth_odometry, thesis 5.1). Footstep planning and execution start from these soles.
+class FeetTracker {
+ public:
+  /// An odometry sample: the stance foot and its sole in the odom frame.
+  void add_odometry(Foot stance, const geometry::Pose3& stance_sole_in_odom);
+  /// Whether both soles have been seen (the robot has taken at least one step or was told both).
+  bool complete() const { return soles_[0].has_value() && soles_[1].has_value(); }
+  Foot stance() const { return stance_; }
+  /// A sole in the odom frame (nullopt: not seen yet).
+  const std::optional<geometry::Pose3>& sole_in_odom(Foot f) const { return soles_[f == Foot::left ? 0 : 1]; }
+  /// Both soles standing side by side (standing still at start): the other one mirrored beside
+  /// the stance sole at `separation` (m between the sole frames).
+  void assume_together(double separation);
+  void clear() { soles_ = {}; }
+
+ private:
+  std::array<std::optional<geometry::Pose3>, 2> soles_;   // left, right
+  Foot stance_ = Foot::right;
 };
 
 }  // namespace humanav::robot

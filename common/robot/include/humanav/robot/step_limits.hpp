@@ -23,6 +23,22 @@ struct StepRange {
   bool mirror_theta = false;      // also accept -theta (the T-step turns either way)
 };
 
+/// What the Nao's walking controller accepts per action kind (nao.md, docs/walking.md): the one
+/// definition the simulator's engine (sim::ControllerLimits), the footstep planner and the
+/// navigator's footstep executor share.
+struct NaoStepLimits {
+  // The manufacturer controller: 8 cm forward, 4 cm back, 16 cm sideways, |theta| <= 0.5
+  // (covers the 12 reference steps of nao.md); the foot width is the minimal separation.
+  StepRange planar{-0.04, 0.08, 0.088, 0.16, -0.5, 0.5, 0.0, 0.0};
+  // T-step: the swing foot turned by 90 degrees (+-0.2 rad) next to the stance foot.
+  StepRange t_step{-0.04, 0.08, 0.088, 0.16, M_PI / 2 - 0.2, M_PI / 2 + 0.2, 0.0, 0.0, true};
+  // Step-over: a wide lateral step from the T posture over a bar up to 6 cm high and wide.
+  StepRange over{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2, 0.0, 0.0};
+  // Step-onto / step-down: height difference in [-7, 7] cm (thesis 5.4).
+  StepRange onto{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2, -0.07, 0.07};
+  StepRange down{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2, -0.07, 0.07};
+};
+
 /// The sole's footprint in the sole frame (URDF foot box: 0.16 x 0.088 m, centred 2 cm ahead).
 struct Footprint {
   double length = 0.16, width = 0.088, center_x = 0.02;

@@ -62,13 +62,13 @@ struct Action {
 };
 
 /// The controller's limits per action (docs/walking.md "Action set and controller limits"): the
-/// values of sim::ControllerLimits on the shared robot::StepRange, so that the planner needs no
+/// Nao's robot::NaoStepLimits, which sim::ControllerLimits uses too, so that the planner needs no
 /// simulator; test_footstep_planner checks that the two agree.
 using robot::StepRange;
 struct EngineLimits {
-  StepRange planar{-0.04, 0.08, 0.088, 0.16, -0.5, 0.5, 0.0, 0.0};
-  StepRange t_step{-0.04, 0.08, 0.088, 0.16, M_PI / 2 - 0.2, M_PI / 2 + 0.2, 0.0, 0.0, true};
-  StepRange special{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2, -0.07, 0.07};   // over, onto, down
+  StepRange planar = robot::NaoStepLimits{}.planar;
+  StepRange t_step = robot::NaoStepLimits{}.t_step;
+  StepRange special = robot::NaoStepLimits{}.onto;   // over, onto, down share x, y, theta; onto/down the heights
   double special_height = 0.07;  // |height| of onto / down (thesis 5.4: [-7, 7] cm)
   // Footprint of the URDF foot box in the sole frame (0.16 x 0.088 m, centred 2 cm ahead of the
   // ankle) and the clearance the controller's foot-collision clipping keeps between the feet.

@@ -20,16 +20,12 @@ using robot::Footprint;
 using robot::StepRange;
 
 struct ControllerLimits {
-  // The manufacturer controller: 8 cm forward, 4 cm back, 16 cm sideways, |theta| <= 0.5
-  // (covers the 12 reference steps of nao.md); the foot width is the minimal separation.
-  StepRange planar{-0.04, 0.08, 0.088, 0.16, -0.5, 0.5, 0.0, 0.0};
-  // T-step: the swing foot turned by 90 degrees (+-0.2 rad) next to the stance foot.
-  StepRange t_step{-0.04, 0.08, 0.088, 0.16, M_PI / 2 - 0.2, M_PI / 2 + 0.2, 0.0, 0.0, true};
-  // Step-over: a wide lateral step from the T posture over a bar up to 6 cm high and wide.
-  StepRange over{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2, 0.0, 0.0};
-  // Step-onto / step-down: height difference in [-7, 7] cm (thesis 5.4).
-  StepRange onto{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2, -0.07, 0.07};
-  StepRange down{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2, -0.07, 0.07};
+  // The Nao controller's ranges (one definition: common/robot step_limits.hpp).
+  StepRange planar = robot::NaoStepLimits{}.planar;
+  StepRange t_step = robot::NaoStepLimits{}.t_step;
+  StepRange over = robot::NaoStepLimits{}.over;
+  StepRange onto = robot::NaoStepLimits{}.onto;
+  StepRange down = robot::NaoStepLimits{}.down;
   double height_tolerance = 0.005;   // heights this small on level actions are treated as 0 (map noise)
   // Velocity walking (Appendix B: up to 10 cm/s).
   double max_speed = 0.10, max_backward_speed = 0.06, max_lateral_speed = 0.05, max_turn_rate = 0.4;
