@@ -35,6 +35,9 @@ dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
   a.inlier_distance = p.get_in_range("gicp.inlier_distance", a.inlier_distance, 0.001, 0.5, "m, an aligned point this close overlaps");
   a.min_overlap = p.get_in_range("gicp.min_overlap", a.min_overlap, 0.0, 1.0, "fraction of overlapping points, less: fall back to odometry");
   a.max_inlier_rms = p.get_in_range("gicp.max_inlier_rms", a.max_inlier_rms, 0.0001, 0.5, "m, worse: fall back to odometry");
+  a.degeneracy_ratio = p.get_in_range("gicp.degeneracy_ratio", a.degeneracy_ratio, 0.0, 0.99,
+                                       "directions with less information than this x the largest keep odometry (0: off)");
+  o.level_with_floor = p.get("level_with_floor", o.level_with_floor, "rotate the estimate so that the floor found is level");
   o.max_jump_translation = p.get_in_range("max_jump_translation", o.max_jump_translation, 0.001, 1.0,
                                           "m, a larger correction falls back to odometry");
   o.max_jump_rotation = M_PI / 180 * p.get_in_range("max_jump_rotation_deg", o.max_jump_rotation * 180 / M_PI, 0.01, 45.0,
@@ -112,9 +115,10 @@ struct DepthOdometryNode {
     else if (!s.fallback.empty())
       component.log().warn("alignment not used, odometry for this step: {}", s.fallback);
     else
-      component.log().info("aligned {} points ({} ground removed) in {:.0f} ms, {:.0f} % overlap: torso ({:.3f}, {:.3f}) yaw {:.1f} deg",
+      component.log().info("aligned {} points ({} ground removed) in {:.0f} ms, {:.0f} % overlap, {} of 3 planar directions unconstrained "
+                           "(odometry kept): torso ({:.3f}, {:.3f}) yaw {:.1f} deg",
                            s.aligned_points, s.ground_points, 1e3 * (s.alignment.seconds + s.prepare_seconds), 100 * s.alignment.overlap,
-                           p.x(), p.y(), humanav::geometry::yaw_of(s.estimate) * 180 / M_PI);
+                           s.alignment.degenerate_directions, p.x(), p.y(), humanav::geometry::yaw_of(s.estimate) * 180 / M_PI);
   }
 
   void publish(const dodo::OdometryStep& s) {

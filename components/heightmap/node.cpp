@@ -29,6 +29,8 @@ hm::HeightmapOptions read_options(humanav::runtime::Params& p) {
   f.resolution = p.get_in_range("resolution", f.resolution, 0.001, 1.0, "m per cell (thesis 5.5.1: 4 mm)");
   f.sigma_per_square_metre = p.get_in_range("sigma_per_square_metre", f.sigma_per_square_metre, 1e-6, 1.0,
                                             "sigma_z = k d^2 (Khoshelham and Oude Elberink: 1.425e-3)");
+  f.drift_per_metre = p.get_in_range("drift_per_metre", f.drift_per_metre, 0.0, 1.0,
+                                     "m of pose drift per metre walked: old cells' variance grows by it (0: off)");
   const auto limit = p.get("limit", std::vector<double>{f.limit[0], f.limit[1], f.limit[2], f.limit[3]},
                            "[xmin, ymin, xmax, ymax] m the map may grow to (0.75 MB per m^2 at 4 mm)");
   if (limit.size() != 4) throw humanav::runtime::ParamError("limit", "needs four numbers [xmin, ymin, xmax, ymax]");

@@ -69,6 +69,7 @@ struct StopFeeder {
   const robot::RobotModel& model;
   double head_pitch = 20 * M_PI / 180;
   double view_yaw = 17 * M_PI / 180;
+  double centre_yaw = 0;   // the navigator turns the views' centre toward unknown terrain
 
   geometry::Pose3 camera(const geometry::Pose3& torso, double yaw) const {
     robot::JointVector<double> q = model.zero_configuration();
@@ -93,7 +94,7 @@ struct StopFeeder {
     const int64_t ms = 1'000'000;
     for (int64_t t = 0; t <= 1600; t += 10) {
       const int64_t stamp = t0 + t * ms;
-      const double yaw = t < 900 ? view_yaw : -view_yaw;
+      const double yaw = centre_yaw + (t < 900 ? view_yaw : -view_yaw);
       if (t % 20 == 0) odometry(stamp, torso_odom, sole);
       joint_sink(stamp, joints(yaw));
       if (t == 800 || t == 1500) cloud_sink(stamp, depth_cloud(world, camera(torso_true, yaw)));

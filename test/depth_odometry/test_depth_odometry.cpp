@@ -45,11 +45,23 @@ TEST_F(Fixture, OneCombinedCloudPerStopOnceBothViewsArrived) {
   ASSERT_EQ(steps.size(), 1u);
   EXPECT_TRUE(steps[0].first);
   ASSERT_EQ(notes.size(), 2u);
-  EXPECT_NE(notes[0].find("left view"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("kept as a view (head yaw 17 deg)"), std::string::npos) << notes[0];
   // Standing on at the same place: no second combined cloud.
   notes.clear();
   EXPECT_TRUE(stop(d, 3 * kSecond, test::cluttered_world(), standing(0, 0, 0), standing(0, 0, 0), &notes).empty());
   EXPECT_NE(notes.back().find("already gave"), std::string::npos) << notes.back();
+}
+
+TEST_F(Fixture, TheViewsMayTurnTowardUnknownTerrain) {
+  feeder.centre_yaw = 30 * M_PI / 180;   // views at 47 and 13 deg: a pair about a turned centre
+  dodo::DepthOdometry d(model);
+  EXPECT_EQ(stop(d, kSecond, test::cluttered_world(), standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
+  feeder.centre_yaw = 0;
+  feeder.view_yaw = 8 * M_PI / 180;      // 16 deg apart: not a left/right pair of 2 x 17 deg
+  dodo::DepthOdometry other(model);
+  std::vector<std::string> notes;
+  EXPECT_TRUE(stop(other, kSecond, test::cluttered_world(), standing(0, 0, 0), standing(0, 0, 0), &notes).empty());
+  EXPECT_NE(notes.back().find("waiting for one 34 deg beside it"), std::string::npos) << notes.back();
 }
 
 TEST_F(Fixture, RecoversTheOdometryErrorBetweenTwoStops) {
@@ -68,6 +80,36 @@ TEST_F(Fixture, RecoversTheOdometryErrorBetweenTwoStops) {
   EXPECT_TRUE(s.odometry.isApprox(odom));
 }
 
+TEST_F(Fixture, ATiltedOdometryIsLevelledWithTheFloor) {
+  // The IMU's noise tilts FK odometry: the stop's cloud shows the floor inclined; the estimate
+  // is rotated about the stance sole until the floor is level again.
+  dodo::DepthOdometry d(model);
+  const auto world = test::cluttered_world();
+  ASSERT_EQ(stop(d, kSecond, world, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
+  const Pose3 truth = standing(0.15, 0, 0), tilted = pose_from_xyz_rpy(0.15, 0, 0.31, 0, 0.5 * M_PI / 180, 0);
+  auto steps = stop(d, 4 * kSecond, world, tilted, truth);
+  ASSERT_EQ(steps.size(), 1u);
+  EXPECT_GT(steps[0].levelled, 0.0);   // what GICP left of the tilt (box tops constrain it a little)
+  const Eigen::Vector3d up = steps[0].estimate.linear().col(2);
+  EXPECT_NEAR(std::acos(up.z()) * 180 / M_PI, 0.0, 0.1);   // the torso's z axis is vertical again
+}
+
+TEST_F(Fixture, ABarAloneLeavesSlidingAlongItToOdometry) {
+  // Only a bar across the way (clutter_course): GICP fixes the distance to it but not the
+  // position along it; that direction keeps the odometry (degeneracy-aware remapping).
+  test::SyntheticWorld bar;
+  bar.boxes = {{{0.8, -1.5, 0}, {0.84, 1.5, 0.06}}};
+  dodo::DepthOdometry d(model);
+  ASSERT_EQ(stop(d, kSecond, bar, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
+  const Pose3 truth = standing(0.15, 0.0, 0), odom = standing(0.175, 0.02, 0);
+  auto steps = stop(d, 4 * kSecond, bar, odom, truth);
+  ASSERT_EQ(steps.size(), 1u);
+  ASSERT_TRUE(steps[0].aligned) << steps[0].fallback;
+  EXPECT_GE(steps[0].alignment.degenerate_directions, 1);
+  EXPECT_NEAR(steps[0].estimate.translation().x(), 0.15, 0.006);   // toward the bar: measured
+  EXPECT_NEAR(steps[0].estimate.translation().y(), 0.02, 0.003);   // along it: odometry's
+}
+
 TEST_F(Fixture, AFeaturelessFloorFallsBackToOdometryAndSaysWhy) {
   dodo::DepthOdometry d(model);
   const test::SyntheticWorld floor_only;
@@ -77,7 +119,9 @@ TEST_F(Fixture, AFeaturelessFloorFallsBackToOdometryAndSaysWhy) {
   ASSERT_EQ(steps.size(), 1u);
   EXPECT_FALSE(steps[0].aligned);
   EXPECT_NE(steps[0].fallback.find("too few points"), std::string::npos) << steps[0].fallback;
-  EXPECT_TRUE(steps[0].estimate.isApprox(odom, 1e-9));   // x_t = x_{t-1} (+) odometry delta, with x_{t-1} = odometry
+  // x_t = x_{t-1} (+) odometry delta, with x_{t-1} = odometry (the floor levelling moves it by the plane fit's noise only)
+  EXPECT_LT((steps[0].estimate.translation() - odom.translation()).norm(), 1e-3);
+  EXPECT_LT(humanav::geometry::rotation_angle(steps[0].estimate.linear(), odom.linear()), 0.1 * M_PI / 180);
 }
 
 TEST_F(Fixture, ACorrectionBeyondTheBoundFallsBackToOdometry) {
@@ -91,7 +135,8 @@ TEST_F(Fixture, ACorrectionBeyondTheBoundFallsBackToOdometry) {
   ASSERT_EQ(steps.size(), 1u);
   EXPECT_FALSE(steps[0].aligned);
   EXPECT_NE(steps[0].fallback.find("bound"), std::string::npos) << steps[0].fallback;
-  EXPECT_TRUE(steps[0].estimate.isApprox(odom, 1e-9));
+  EXPECT_LT((steps[0].estimate.translation() - odom.translation()).norm(), 1e-3);
+  EXPECT_LT(humanav::geometry::rotation_angle(steps[0].estimate.linear(), odom.linear()), 0.1 * M_PI / 180);
 }
 
 TEST_F(Fixture, CloudsWhileWalkingOrLookingAheadAreNotViews) {
@@ -115,7 +160,8 @@ TEST_F(Fixture, CloudsWhileWalkingOrLookingAheadAreNotViews) {
   auto walking = c.add_cloud(kSecond + 2200 * ms, "RgbdCamera_optical", test::depth_cloud(world, feeder.camera(standing(0.1, 0, 0), 0)));
   EXPECT_NE(walking.not_used.find("walking"), std::string::npos) << walking.not_used;
   auto ahead = c.add_cloud(kSecond + 2500 * ms + 1, "RgbdCamera_optical", test::depth_cloud(world, feeder.camera(standing(0.1, 0, 0), 0)));
-  EXPECT_NE(ahead.not_used.find("does not look at a view"), std::string::npos) << ahead.not_used;
+  EXPECT_NE(ahead.not_used.find("waiting for one 34 deg beside it"), std::string::npos) << ahead.not_used;
+  EXPECT_FALSE(ahead.combined);
 }
 
 TEST_F(Fixture, BadCloudsAreRefusedWithTheReason) {

@@ -47,6 +47,27 @@ TEST(HeightFilter, FirstObservationThenKalmanUpdate) {
   EXPECT_LT(f.grid().heights[c], 0.1015f);       // the far measurement counts little
 }
 
+TEST(HeightFilter, AfterWalkingTheOldMeasurementCountsLess) {
+  // The prediction step: the variance of a cell grows by (drift x metres walked)^2.
+  hm::HeightFilterOptions o = small_map();
+  o.drift_per_metre = 0.01;
+  hm::HeightFilter f(o);
+  const double k = f.options().sigma_per_square_metre, drift = f.options().drift_per_metre;
+  f.insert(points({{0.005f, 0.005f, 0.10f}}), {1.0f}, 0.0);
+  f.insert(points({{0.005f, 0.005f, 0.12f}}), {1.0f}, 2.0);   // 2 m later, same range
+  const auto& g = f.grid();
+  const size_t c = g.index(g.column_of(0.005), g.row_of(0.005));
+  const double var = k * k, old = var + std::pow(2 * drift, 2);
+  EXPECT_NEAR(g.heights[c], (var * 0.10 + old * 0.12) / (var + old), 1e-6);
+  EXPECT_GT(g.heights[c], 0.119f);   // not the plain average 0.11
+  hm::HeightFilterOptions thesis = small_map();
+  thesis.drift_per_metre = 0;        // off: equation 5.2 as printed
+  hm::HeightFilter plain(thesis);
+  plain.insert(points({{0.005f, 0.005f, 0.10f}}), {1.0f}, 0.0);
+  plain.insert(points({{0.005f, 0.005f, 0.12f}}), {1.0f}, 2.0);
+  EXPECT_NEAR(plain.grid().heights[c], 0.11, 1e-6);
+}
+
 TEST(HeightFilter, TheHighestPointOfACellIsItsMeasurement) {
   hm::HeightFilter f(small_map());
   auto s = f.insert(points({{0.001f, 0.001f, 0.02f}, {0.009f, 0.009f, 0.07f}, {0.005f, 0.002f, 0.04f}}), {1, 1, 1});

@@ -1,10 +1,12 @@
 #include <humanav/depth_odometry/aligner.hpp>
 
+#include <Eigen/Eigenvalues>
 #include <pcl/filters/extract_indices.h>
 #include <pcl/common/transforms.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/registration/gicp.h>
 
+#include <array>
 #include <cmath>
 #include <ctime>
 
@@ -19,7 +21,24 @@ using Covariances = Gicp::MatricesVector;
 class ReusingGicp : public Gicp {
  public:
   Gicp::MatricesVectorPtr source_covariances() const { return input_covariances_; }
+  Gicp::MatricesVectorPtr target_covariances() const { return target_covariances_; }
 };
+
+/// A small rigid motion as (translation, rotation vector) and back.
+Eigen::Matrix<double, 6, 1> to_twist(const geometry::Pose3& p) {
+  Eigen::Matrix<double, 6, 1> x;
+  const Eigen::AngleAxisd aa(p.linear());
+  x << p.translation(), aa.angle() * aa.axis();
+  return x;
+}
+
+geometry::Pose3 from_twist(const Eigen::Matrix<double, 6, 1>& x) {
+  geometry::Pose3 p = geometry::Pose3::Identity();
+  const double angle = x.tail<3>().norm();
+  if (angle > 1e-12) p.linear() = Eigen::AngleAxisd(angle, x.tail<3>() / angle).toRotationMatrix();
+  p.translation() = x.head<3>();
+  return p;
+}
 
 }  // namespace
 
@@ -38,6 +57,7 @@ std::string validate(const AlignerOptions& o) {
   if (o.min_points < static_cast<size_t>(o.k_correspondences)) return "min_points must be >= k_correspondences";
   if (!(o.inlier_distance > 0) || !(o.max_inlier_rms > 0)) return "inlier_distance and max_inlier_rms must be positive";
   if (!(o.min_overlap >= 0) || o.min_overlap > 1) return "min_overlap must be in [0, 1]";
+  if (!(o.degeneracy_ratio >= 0) || !(o.degeneracy_ratio < 1)) return "degeneracy_ratio must be in [0, 1)";
   return "";
 }
 
@@ -69,6 +89,7 @@ PreparedCloud Aligner::prepare(const Cloud& cloud, double floor_height) const {
     const auto plane = pointcloud::find_ground_plane(cloud, ground);
     p.ground_found = plane.found;
     p.ground_points = plane.inliers.size();
+    if (plane.found) p.ground_normal = plane.coefficients.head<3>().cast<double>().normalized();
     const auto keep = pointcloud::non_ground_indices(cloud.size(), plane);
     rest->reserve(keep.size());
     for (int i : keep) rest->push_back(cloud[static_cast<size_t>(i)]);
@@ -105,6 +126,50 @@ void Aligner::measure_overlap(const pcl::PointCloud<pcl::PointXYZ>& aligned, Ali
   a.inlier_rms = inliers ? std::sqrt(sum / static_cast<double>(inliers)) : INFINITY;
 }
 
+/// The information of the point-to-plane problem at the solution, H = sum J^T J with
+/// J = [n^T, (p x n)^T] (target normals n: the flat direction of GICP's target covariances, p the
+/// aligned source point, local frame). Its eigenvectors with small eigenvalues are directions
+/// the scene does not constrain; the solution's component along them is replaced by the guess's.
+geometry::Pose3 Aligner::remap_degenerate(const Cloud& aligned, const geometry::Pose3& guess, const geometry::Pose3& result,
+                                          Alignment& a) const {
+  const auto tree = impl_->gicp.getSearchMethodTarget();
+  const auto covariances = impl_->gicp.target_covariances();
+  if (!tree || !covariances) return result;
+  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+  pcl::Indices index(1);
+  std::vector<float> squared(1);
+  const double limit = options_.max_correspondence_distance * options_.max_correspondence_distance;
+  for (const auto& p : aligned) {
+    if (tree->nearestKSearch(p, 1, index, squared) < 1 || squared[0] > limit) continue;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig((*covariances)[static_cast<size_t>(index[0])]);
+    const Eigen::Vector3d n = eig.eigenvectors().col(0);   // smallest eigenvalue: the surface normal
+    Eigen::Matrix<double, 6, 1> j;
+    j << n, p.getVector3fMap().cast<double>().cross(n);
+    H += j * j.transpose();
+  }
+  // The planar directions (x, y, yaw) are the ones odometry drifts in and a bar or an edge leaves
+  // free; z, roll and pitch keep GICP's answer (with the ground removed, only tops of objects
+  // constrain them, which is little but not degenerate in the same way).
+  const std::array<int, 3> planar{0, 1, 5};
+  Eigen::Matrix3d Hp;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) Hp(r, c) = H(planar[r], planar[c]);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Hp);
+  const double largest = eig.eigenvalues().maxCoeff();
+  if (!(largest > 0)) return result;
+  Eigen::Matrix<double, 6, 1> delta = to_twist(guess.inverse() * result);
+  const Eigen::Vector3d planar_delta(delta(0), delta(1), delta(5));
+  Eigen::Vector3d kept = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d v = eig.eigenvectors().col(i);
+    if (eig.eigenvalues()(i) < options_.degeneracy_ratio * largest) ++a.degenerate_directions;
+    else kept += v * v.dot(planar_delta);
+  }
+  if (!a.degenerate_directions) return result;
+  delta(0) = kept(0), delta(1) = kept(1), delta(5) = kept(2);
+  return guess * from_twist(delta);
+}
+
 Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geometry::Pose3& guess, const Eigen::Vector3d& centre) {
   Alignment a;
   const double t0 = thread_seconds();
@@ -129,6 +194,12 @@ Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geo
   a.converged = g.hasConverged();
   a.transform = to_local.inverse() * geometry::Pose3(g.getFinalTransformation().cast<double>()) * to_local;
   source.covariances = g.source_covariances();
+  if (options_.degeneracy_ratio > 0 && a.converged && a.transform.matrix().allFinite()) {
+    const geometry::Pose3 local = remap_degenerate(aligned, to_local * guess * to_local.inverse(),
+                                                   to_local * a.transform * to_local.inverse(), a);
+    a.transform = to_local.inverse() * local * to_local;
+    pcl::transformPointCloud(*source_local, aligned, Eigen::Affine3f(local.matrix().cast<float>()));
+  }
   measure_overlap(aligned, a);
   a.seconds = thread_seconds() - t0;
   if (!a.converged)

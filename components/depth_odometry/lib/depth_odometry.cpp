@@ -1,5 +1,7 @@
 #include <humanav/depth_odometry/depth_odometry.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace humanav::depth_odometry {
@@ -8,6 +10,7 @@ std::string validate(const DepthOdometryOptions& o) {
   if (auto why = validate(o.views); !why.empty()) return why;
   if (auto why = validate(o.aligner); !why.empty()) return why;
   if (!(o.max_jump_translation > 0) || !(o.max_jump_rotation > 0)) return "max_jump_translation and max_jump_rotation must be positive";
+  if (!(o.max_level_angle > 0)) return "max_level_angle must be positive";
   return "";
 }
 
@@ -33,6 +36,19 @@ std::string DepthOdometry::jump_too_large(const geometry::Pose3& guess, const ge
   return text;
 }
 
+/// Rotates the correction about the stance sole so that the floor's normal points up.
+double DepthOdometry::level(const Eigen::Vector3d& floor_normal_in_odom, const CombinedCloud& cloud) {
+  const Eigen::Vector3d n = correction_.linear() * floor_normal_in_odom;
+  const double tilt = std::acos(std::clamp(n.z(), -1.0, 1.0));
+  if (tilt > options_.max_level_angle) return 0;
+  const Eigen::Vector3d pivot = correction_ * cloud.stance_sole_in_odom.translation();
+  geometry::Pose3 level = geometry::Pose3::Identity();
+  level.linear() = Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  level.translation() = pivot - level.linear() * pivot;
+  correction_ = level * correction_;
+  return tilt;
+}
+
 OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   OdometryStep s;
   s.stamp_ns = cloud.stamp_ns;
@@ -56,6 +72,7 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
       s.aligned = true;
     }
   }
+  if (options_.level_with_floor && prepared.ground_found) s.levelled = level(prepared.ground_normal, cloud);
   s.correction = correction_;
   s.estimate = correction_ * cloud.torso_in_odom;
   s.stance_sole = correction_ * cloud.stance_sole_in_odom;

@@ -18,6 +18,7 @@ std::string validate(const ViewOptions& o) {
     return "settle_s and head_still_s must be in [0, 4] s";
   if (!(o.still_translation > 0) || !(o.still_rotation > 0) || !(o.head_still_angle > 0))
     return "still_translation, still_rotation and head_still_angle must be positive";
+  if (!(o.max_centre_yaw >= 0) || !(o.max_centre_yaw + o.view_yaw < 2.0)) return "max_centre_yaw + view_yaw must be in [0, 2] rad (the head's yaw range)";
   if (!(o.min_range >= 0) || !(o.max_range > o.min_range)) return "need 0 <= min_range < max_range";
   return "";
 }
@@ -142,11 +143,8 @@ CloudResult ViewCollector::add_cloud(int64_t stamp_ns, const std::string& frame,
   if (r.not_used = standing_still(stamp_ns); !r.not_used.empty()) return r;
   if (r.not_used = head_still(stamp_ns); !r.not_used.empty()) return r;
   const double yaw = (*joints_.at(stamp_ns))[head_yaw_var_];
-  int slot = -1;
-  if (std::abs(yaw - options_.view_yaw) <= options_.yaw_tolerance) slot = 0;
-  if (std::abs(yaw + options_.view_yaw) <= options_.yaw_tolerance) slot = 1;
-  if (slot < 0) {
-    r.not_used = "the head does not look at a view (yaw " + std::to_string(yaw * 180 / M_PI) + " deg)";
+  if (std::abs(yaw) > options_.max_centre_yaw + options_.view_yaw + options_.yaw_tolerance) {
+    r.not_used = "the head looks too far aside for a view (yaw " + std::to_string(yaw * 180 / M_PI) + " deg)";
     return r;
   }
   const geometry::Pose3 torso = *torso_.at(stamp_ns);
@@ -161,17 +159,25 @@ CloudResult ViewCollector::add_cloud(int64_t stamp_ns, const std::string& frame,
     return r;
   }
   // Views of an earlier stop are stale.
-  for (auto& s : slots_)
-    if (s && !same_place(s->torso_in_odom, torso)) s.reset();
-  slots_[slot] = std::move(view);
-  if (!slots_[0] || !slots_[1]) {
-    r.not_used = std::string("kept as the ") + (slot == 0 ? "left" : "right") + " view, waiting for the other";
+  std::erase_if(candidates_, [&](const View& v) { return !same_place(v.torso_in_odom, torso); });
+  // Thesis 5.5: one view turned left, one right of a centre (the navigator turns the centre
+  // toward unknown terrain): two views view_yaw either side of it, i.e. 2 view_yaw apart.
+  for (auto it = candidates_.begin(); it != candidates_.end(); ++it) {
+    const double apart = std::abs(it->head_yaw - view->head_yaw), centre = 0.5 * (it->head_yaw + view->head_yaw);
+    if (std::abs(apart - 2 * options_.view_yaw) > 2 * options_.yaw_tolerance || std::abs(centre) > options_.max_centre_yaw) continue;
+    r.combined = combine(*it, *view);
+    last_combined_torso_ = torso;
+    candidates_.clear();
+    ++combined_count_;
     return r;
   }
-  r.combined = slots_[0]->stamp_ns < slots_[1]->stamp_ns ? combine(*slots_[0], *slots_[1]) : combine(*slots_[1], *slots_[0]);
-  last_combined_torso_ = torso;
-  slots_ = {};
-  ++combined_count_;
+  // Keep the newest view per head direction.
+  std::erase_if(candidates_, [&](const View& v) { return std::abs(v.head_yaw - view->head_yaw) <= options_.yaw_tolerance; });
+  if (candidates_.size() >= kMaxCandidates) candidates_.erase(candidates_.begin());
+  r.not_used = "kept as a view (head yaw " + std::to_string(static_cast<int>(std::lround(yaw * 180 / M_PI))) +
+               " deg), waiting for one " + std::to_string(static_cast<int>(std::lround(2 * options_.view_yaw * 180 / M_PI))) +
+               " deg beside it";
+  candidates_.push_back(std::move(*view));
   return r;
 }
 

@@ -21,6 +21,7 @@ constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
 std::string validate(const HeightFilterOptions& o) {
   if (!(o.resolution >= 0.001) || !(o.resolution <= 1.0)) return "resolution must be in [0.001, 1] m";
   if (!(o.sigma_per_square_metre > 0) || !(o.min_sigma > 0)) return "sigma_per_square_metre and min_sigma must be positive";
+  if (!(o.drift_per_metre >= 0)) return "drift_per_metre must be >= 0";
   if (!o.limit.allFinite() || !(o.limit[2] > o.limit[0]) || !(o.limit[3] > o.limit[1]))
     return "limit must be [xmin, ymin, xmax, ymax] with max > min";
   const double cells = (o.limit[2] - o.limit[0]) * (o.limit[3] - o.limit[1]) / (o.resolution * o.resolution);
@@ -57,12 +58,15 @@ void HeightFilter::grow_to(double xmin, double ymin, double xmax, double ymax) {
     std::copy_n(&grid_.heights[grid_.index(0, y)], grid_.width, &g.heights[g.index(dx, y + dy)]);
     std::copy_n(&grid_.variances[grid_.index(0, y)], grid_.width, &g.variances[g.index(dx, y + dy)]);
   }
+  std::vector<float> walked(g.cells(), 0.f);
+  for (int y = 0; y < grid_.height; ++y) std::copy_n(&walked_at_[grid_.index(0, y)], grid_.width, &walked[g.index(dx, y + dy)]);
+  walked_at_ = std::move(walked);
   grid_ = std::move(g);
   scratch_.assign(grid_.cells(), kNone);
   scratch_range_.assign(grid_.cells(), 0.f);
 }
 
-InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& ranges) {
+InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& ranges, double walked) {
   InsertStats s;
   const double t0 = thread_seconds();
   s.points = points.size();
@@ -102,6 +106,8 @@ InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, c
   for (size_t c : touched_) {
     const double z = scratch_[c], var_z = std::pow(sigma_z(scratch_range_[c]), 2);
     scratch_[c] = kNone;
+    const double since = std::max(0.0, walked - static_cast<double>(walked_at_[c]));
+    walked_at_[c] = static_cast<float>(walked);
     if (!grid_.known(c)) {
       grid_.heights[c] = static_cast<float>(z);
       grid_.variances[c] = static_cast<float>(var_z);
@@ -109,7 +115,7 @@ InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, c
       ++known_;
       continue;
     }
-    const double h = grid_.heights[c], var_c = grid_.variances[c];
+    const double h = grid_.heights[c], var_c = grid_.variances[c] + std::pow(options_.drift_per_metre * since, 2);   // prediction
     grid_.heights[c] = static_cast<float>((var_z * h + var_c * z) / (var_c + var_z));   // (5.2)
     grid_.variances[c] = static_cast<float>(var_z * var_c / (var_c + var_z));          // (5.3)
   }

@@ -44,7 +44,10 @@ MapUpdate HeightmapBuilder::insert(const depth_odometry::CombinedCloud& cloud, c
   u.stamp_ns = cloud.stamp_ns;
   pcl::PointCloud<pcl::PointXYZ> placed;
   pcl::transformPointCloud(*cloud.points, placed, Eigen::Affine3f(correction.matrix().cast<float>()));
-  u.insert = filter_.insert(placed, cloud.ranges);
+  const Eigen::Vector3d torso = (correction * cloud.torso_in_odom).translation();
+  if (last_torso_) walked_ += (torso - *last_torso_).head<2>().norm();
+  last_torso_ = torso;
+  u.insert = filter_.insert(placed, cloud.ranges, walked_);
   return u;
 }
 

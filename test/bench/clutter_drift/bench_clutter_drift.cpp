@@ -172,8 +172,12 @@ int main(int argc, char** argv) {
   app.add_option("--voxel", options.depth.aligner.voxel_size, "depth_odometry voxel size (m)");
   app.add_option("--resolution", options.heightmap_resolution, "heightmap resolution (m)");
   app.add_flag("--no-plain", no_plain, "skip the plain-GICP baseline");
+  app.add_option("--degeneracy-ratio", options.depth.aligner.degeneracy_ratio, "degeneracy-aware remapping threshold (0: off)");
+  bool no_level = false;
+  app.add_flag("--no-level", no_level, "do not level the estimate with the floor");
   CLI11_PARSE(app, argc, argv);
   options.plain_gicp = !no_plain;
+  options.depth.level_with_floor = !no_level;
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto result = humanav::bench::run_clutter_drift(options);

@@ -40,6 +40,12 @@ struct AlignerOptions {
   double inlier_distance = 0.02;             // m: an aligned source point this close to the target overlaps
   double min_overlap = 0.3;                  // fraction of source points that must overlap
   double max_inlier_rms = 0.014;             // m: RMS distance of the overlapping points
+  // Degeneracy-aware solution remapping (Zhang, Kaess and Singh, ICRA 2016): a scene that does not
+  // constrain every direction (a bar or a step edge alone leaves sliding along it free) lets GICP
+  // drift in that direction on noise. Planar directions (x, y, yaw) of the point-to-plane
+  // information at the solution with an eigenvalue below degeneracy_ratio x the largest keep the
+  // odometry guess.
+  double degeneracy_ratio = 0.02;            // 0: off
 };
 
 /// Why the options are unusable (empty when fine).
@@ -50,6 +56,7 @@ struct PreparedCloud {
   pcl::PointCloud<pcl::PointXYZ>::Ptr points;
   size_t input_points = 0, ground_points = 0;
   bool ground_found = false;
+  Eigen::Vector3d ground_normal = Eigen::Vector3d::UnitZ();   // of the removed floor (when found)
   std::shared_ptr<void> covariances;         // set once the cloud has been a GICP source
 };
 
@@ -60,6 +67,7 @@ struct Alignment {
   double overlap = 0;                        // fraction of aligned source points within inlier_distance
   double inlier_rms = 0;                     // m, their RMS distance
   double seconds = 0;                        // thread CPU time of the alignment
+  int degenerate_directions = 0;             // of x, y, yaw: kept at the guess (degeneracy_ratio)
 };
 
 class Aligner {
@@ -82,6 +90,8 @@ class Aligner {
 
  private:
   void measure_overlap(const pcl::PointCloud<pcl::PointXYZ>& aligned, Alignment& a) const;
+  geometry::Pose3 remap_degenerate(const pcl::PointCloud<pcl::PointXYZ>& aligned, const geometry::Pose3& guess,
+                                   const geometry::Pose3& result, Alignment& a) const;
   struct Impl;
   AlignerOptions options_;
   std::unique_ptr<Impl> impl_;

@@ -8,6 +8,10 @@
 // that fails (too few points, no convergence, a poor fit) or moves the pose by more than
 // max_jump_translation / max_jump_rotation away from the odometry-propagated guess is not
 // used: K_t = K_{t-1} (odometry for that step) and the step says why.
+// With the ground removed (5.1) little fixes roll and pitch, and the IMU's noise tilts each
+// stop's cloud by a few tenths of a degree - a floor 1 m away then lies millimetres high or low
+// in the heightmap, enough to make a footprint "not flat". level_with_floor rotates K_t about the
+// stance sole so that the floor the ground removal found (the one the robot stands on) is level.
 
 #include <humanav/depth_odometry/aligner.hpp>
 #include <humanav/depth_odometry/view_collector.hpp>
@@ -22,6 +26,8 @@ struct DepthOdometryOptions {
   AlignerOptions aligner;
   double max_jump_translation = 0.06;          // m: a correction beyond this is a GICP failure
   double max_jump_rotation = 4.0 * M_PI / 180; // rad
+  bool level_with_floor = true;
+  double max_level_angle = 3.0 * M_PI / 180;  // a floor tilted more than this is not levelled (not the floor)
 };
 
 /// Why the options are unusable (empty when fine).
@@ -40,6 +46,7 @@ struct OdometryStep {
   Alignment alignment;
   size_t points = 0, ground_points = 0, aligned_points = 0;
   double prepare_seconds = 0;                    // ground removal and thinning
+  double levelled = 0;                           // rad the floor was tilted in the corrected frame
 };
 
 struct DepthCloudOutcome {
@@ -68,6 +75,7 @@ class DepthOdometry {
 
  private:
   std::string jump_too_large(const geometry::Pose3& guess, const geometry::Pose3& result) const;
+  double level(const Eigen::Vector3d& floor_normal_in_odom, const CombinedCloud& cloud);
 
   DepthOdometryOptions options_;
   ViewCollector views_;

@@ -7,10 +7,11 @@
 //   * clouds taken while the robot stands: the torso moved less than still_translation /
 //     still_rotation over the last settle_s according to odometry, the walk status (if known)
 //     is not walking, and the head has been still for head_still_s;
-//   * per view slot (left: yaw ~ +view_yaw, right: yaw ~ -view_yaw) the newest such cloud,
-//     transformed into the odom frame with FK (calibrated model, joints at the cloud's stamp)
-//     and the odometry pose at its stamp (eq. 5.1: T(x) F_C^T(theta, q_t) p);
-// and emits one combined cloud when both slots hold a view of the same stop. A new stop begins
+//   * per head direction the newest such cloud, transformed into the odom frame with FK
+//     (calibrated model, joints at the cloud's stamp) and the odometry pose at its stamp
+//     (eq. 5.1: T(x) F_C^T(theta, q_t) p);
+// and emits one combined cloud when two views of the same stop are 2 view_yaw apart (left and
+// right of a centre, which the navigator may turn up to max_centre_yaw toward unknown terrain). A new stop begins
 // when the torso has moved since the last combined cloud. The depth_odometry and heightmap
 // components run the same collector on the same inputs, so they form the same combined clouds
 // with the same reference stamp (the newer view's).
@@ -33,7 +34,8 @@ namespace humanav::depth_odometry {
 
 struct ViewOptions {
   double view_yaw = 17.0 * M_PI / 180;        // thesis 5.5: head yaw +-17 deg
-  double yaw_tolerance = 4.0 * M_PI / 180;     // a view's head yaw within this of +-view_yaw
+  double yaw_tolerance = 4.0 * M_PI / 180;     // two views 2 view_yaw apart within twice this form a pair
+  double max_centre_yaw = 45.0 * M_PI / 180;   // the pair's centre may turn this far (toward unknown terrain)
   double settle_s = 0.5;                       // thesis 5.5: the robot waits ~0.5 s before recording
   double head_still_s = 0.2;                   // the head joints unchanged for this long ...
   double head_still_angle = 0.2 * M_PI / 180;  // ... within this angle
@@ -112,7 +114,8 @@ class ViewCollector {
   robot::JointBuffer joints_;
   robot::PoseBuffer torso_, stance_;
   std::deque<std::pair<int64_t, bool>> walking_;   // walk status transitions
-  std::array<std::optional<View>, 2> slots_;        // 0: left (+yaw), 1: right (-yaw)
+  static constexpr size_t kMaxCandidates = 6;
+  std::vector<View> candidates_;                   // views of the current stop, the newest per head yaw
   std::optional<geometry::Pose3> last_combined_torso_;
   int combined_count_ = 0;
 };

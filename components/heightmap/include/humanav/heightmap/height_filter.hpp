@@ -29,6 +29,13 @@ struct HeightFilterOptions {
   double min_sigma = 1e-4;                   // m: sigma_z never below this
   Eigen::Vector4d limit{-6, -6, 6, 6};       // xmin, ymin, xmax, ymax (m) the map may cover
   double growth_step = 0.5;                  // m: the grid grows by whole pieces of this
+  // Prediction step: a cell last measured from a pose the robot has since walked away from is
+  // placed with the pose drift accumulated since (depth odometry drifts ~3 cm/m, 5.5.2); its
+  // variance grows by (drift_per_metre x metres walked since)^2 before the update (5.2), so a
+  // new close measurement outweighs an old one that the drift has displaced. 0: off (thesis
+  // eq. 5.2 as printed; on the bar scenario 0.01 made the map behind the bar noisier, since the
+  // newest cloud's per-cell maxima then go in nearly unaveraged).
+  double drift_per_metre = 0.0;
 };
 
 /// Why the options are unusable (empty when fine).
@@ -46,7 +53,8 @@ class HeightFilter {
 
   /// Integrates one cloud (map frame, z up) whose points were measured at `ranges` (m) from
   /// the sensor (same size as the cloud).
-  InsertStats insert(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& ranges);
+  /// `walked`: the robot's path length so far (m), for the prediction step.
+  InsertStats insert(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& ranges, double walked = 0);
 
   const grid::HeightGrid& grid() const { return grid_; }
   const HeightFilterOptions& options() const { return options_; }
@@ -61,6 +69,7 @@ class HeightFilter {
   std::vector<float> scratch_;        // per cell: the max z of the cloud being inserted (NaN: none)
   std::vector<float> scratch_range_;  // ... and the range of that point
   std::vector<size_t> touched_;
+  std::vector<float> walked_at_;      // per cell: the path length when it was last updated
   size_t known_ = 0;
 };
 

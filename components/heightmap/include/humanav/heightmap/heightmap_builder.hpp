@@ -63,6 +63,8 @@ class HeightmapBuilder {
   std::deque<std::pair<int64_t, geometry::Pose3>> estimates_;   // recent, by stamp
   geometry::Pose3 last_correction_ = geometry::Pose3::Identity();
   int64_t newest_odometry_ns_ = 0;
+  std::optional<Eigen::Vector3d> last_torso_;   // for the path length (the filter's prediction step)
+  double walked_ = 0;
 };
 
 }  // namespace humanav::heightmap
