@@ -1,15 +1,21 @@
 // footstep_planner: 3D footstep plans among clutter (thesis 5.3-5.4) on the heightmap.
 // In:  map/heightmap (latched), plan/footstep_goal, the robot pose (localization/pose or
-//      depth_odometry/pose, parameter pose_source).
-// Out: plan/footsteps for the current goal: a plan when the goal comes, and a new one only when
-//      a heightmap update invalidates the current plan (thesis 5.5: replan only when affected).
-//      A failure (bad goal, start in collision, no path) publishes an empty plan, logs the reason
+//      depth_odometry/pose, parameter pose_source; with depth_odometry also odometry, which
+//      carries the corrected stance sole forward: plans start from the stance sole, the other
+//      foot beside it).
+// Out: plan/footsteps for the current goal: a plan when the goal comes, and, when a heightmap
+//      update invalidates the current plan (thesis 5.5: only when affected), a new one
+//      (on_invalid_plan: replan) or an empty plan that tells the executor to ask again from
+//      where its feet are (on_invalid_plan: report; the navigator's footstep mode).
+//      A failure (bad goal, start in collision, no path) publishes an empty plan with epsilon 0
+//      (a found plan has epsilon >= 1; found and empty: the start is within the goal), logs the reason
 //      and reports it in the component's health; the planner stays available.
 #include <humanav/footstep_planner/ihm_generator.hpp>
 #include <humanav/footstep_planner/planner.hpp>
 #include <humanav/msg/eigen.hpp>
 #include <humanav/msg/heightmap.hpp>
 #include <humanav/msg/plan.hpp>
+#include <humanav/robot/map_pose.hpp>
 #include <humanav/runtime/component.hpp>
 #include <humanav/topics.hpp>
 
@@ -54,13 +60,21 @@ struct FootstepNode {
                                           "which pose estimate the plans start from")),
         options(read_options(c.params())),
         ihm_cache(c.params().get("ihm_cache", fsp::default_ihm_cache_path(), "IHM cache file (empty: none)")),
+        median_radius(c.params().get_in_range("median_radius", 2, 0, 5,
+                                              "cells: the heightmap is median-filtered over (2r+1)^2 before planning (0: off)")),
+        replan_when_invalid(c.params().get_choice("on_invalid_plan", "replan", {"replan", "report"},
+                                                  "a heightmap update invalidates the plan: plan again, or publish an empty plan") == "replan"),
         heightmap(c.participant(), topics::map_heightmap),
         goal_in(c.participant(), topics::plan_footstep_goal),
         plan_out(c.participant(), topics::plan_footsteps) {
     std::string note;
     ihms = fsp::load_or_generate_ihms(ihm_cache, &note);
     c.log().info("{}", note);
-    planner = std::make_unique<fsp::FootstepPlanner>(fsp::ActionSet::nao(), ihms, options);
+    fsp::ActionSet::Options actions;
+    // The controller takes |height| <= 5 mm as level (sim::ControllerLimits::height_tolerance:
+    // map noise); a heightmap built on the robot is that noisy behind edges.
+    actions.level_tolerance = c.params().get_in_range("level_tolerance", 0.005, 0.0, 0.02, "m of height difference a level step accepts");
+    planner = std::make_unique<fsp::FootstepPlanner>(fsp::ActionSet::nao(actions), ihms, options);
     auto& loop = c.loop();
     loop.on_data(heightmap, [this](const humanav_msg_Heightmap& m, const dds_sample_info_t&) { on_heightmap(m); });
     loop.on_data(goal_in, [this](const humanav_msg_Goal& m, const dds_sample_info_t&) { on_goal(m); });
@@ -70,10 +84,11 @@ struct FootstepNode {
         on_pose(m.header, m.pose, topics::localization_pose.name);
       });
     } else {
-      odometry = std::make_unique<dds::Reader<humanav_msg_Odometry>>(c.participant(), topics::depth_odometry_pose);
-      loop.on_data(*odometry, [this](const humanav_msg_Odometry& m, const dds_sample_info_t&) {
-        on_pose(m.header, m.pose, topics::depth_odometry_pose.name);
-      });
+      corrected = std::make_unique<dds::Reader<humanav_msg_Odometry>>(c.participant(), topics::depth_odometry_pose);
+      loop.on_data(*corrected, [this](const humanav_msg_Odometry& m, const dds_sample_info_t&) { on_corrected(m); });
+      odometry = std::make_unique<dds::Reader<humanav_msg_Odometry>>(c.participant(), topics::odometry,
+                                                                      dds::reader_qos(msg::QosProfile::sensor, 64));
+      loop.on_data(*odometry, [this](const humanav_msg_Odometry& m, const dds_sample_info_t&) { on_odometry(m); });
     }
     c.set_health(humanav_msg_HEALTH_OK, "waiting for a goal");
   }
@@ -84,22 +99,27 @@ struct FootstepNode {
     component.count_in();
     frame = std::string(msg::view(m.header.frame_id));
     stamp = std::max(stamp, m.header.stamp_ns);
-    terrain = fsp::TerrainMap::from(grid);
+    // The per-cell maxima of a depth camera are noisy far away (sigma ~ k d^2: 3 mm at 1.4 m);
+    // the footprint's flatness test (max - min <= 8 mm) would take that for relief. A median
+    // over 2 cm removes it and keeps the edges of bars and steps.
+    terrain = fsp::TerrainMap::from(median_radius > 0 ? humanav::grid::median_filtered(grid, median_radius, 2 * median_radius + 1) : grid);
     if (plan && plan->ok()) {
       const auto why = planner->check_plan(*terrain, *plan);
       if (!why) return;   // the update does not touch the plan: keep it
+      if (!replan_when_invalid) {
+        component.log().info("goal {}: the heightmap update invalidates the plan ({}): reported", goal_id, *why);
+        plan.reset();
+        goal.reset();   // the request is answered: the executor asks again from where its feet are
+        return publish(goal_id, {}, 0, 0, 0);
+      }
       component.log().info("goal {}: the heightmap update invalidates the plan ({}): planning again", goal_id, *why);
     }
-    if (goal) replan("heightmap update");
+    if (goal && (replan_when_invalid || !plan)) replan("heightmap update");
   }
 
   void on_goal(const humanav_msg_Goal& m) {
-    std::string why;
-    if (!msg::is_valid(m.pose)) why = "goal pose is not finite or its orientation is not a unit quaternion";
-    else if (!std::isfinite(m.position_tolerance) || m.position_tolerance <= 0) why = "position tolerance must be positive";
-    else if (!std::isfinite(m.yaw_tolerance) || m.yaw_tolerance < 0) why = "yaw tolerance must be >= 0";
-    else if (!frame.empty() && msg::view(m.header.frame_id) != frame)
-      why = "goal frame '" + std::string(msg::view(m.header.frame_id)) + "' is not the heightmap's '" + frame + "'";
+    // Before the first heightmap any frame is accepted; the plan is checked against the map's later.
+    const std::string why = msg::validate_goal(m, frame.empty() ? msg::view(m.header.frame_id) : std::string_view(frame));
     if (!why.empty()) {
       component.reject(topics::plan_footstep_goal.name, why);
       goal.reset();
@@ -122,8 +142,49 @@ struct FootstepNode {
     if (goal && !plan) replan("first pose");
   }
 
+  /// depth_odometry's pose of a stop: the correction of the odometry frame from then on.
+  void on_corrected(const humanav_msg_Odometry& m) {
+    if (!msg::is_valid(m.pose)) return component.reject(topics::depth_odometry_pose.name, "pose is not finite or its quaternion not unit");
+    if (!poses.add_estimate(m.header.stamp_ns, msg::to_pose3(m.pose)))
+      return component.reject(topics::depth_odometry_pose.name, "stamp not newer than the previous pose (or no odometry at it)");
+    component.count_in();
+    stamp = std::max(stamp, m.header.stamp_ns);
+    update_start();
+    if (goal && !plan) replan("first pose");
+  }
+
+  void on_odometry(const humanav_msg_Odometry& m) {
+    if (!msg::is_valid(m.pose) || !msg::is_valid(m.stance_foot_pose))
+      return component.reject(topics::odometry.name, "pose is not finite or its quaternion not unit");
+    if (!poses.add_odometry(m.header.stamp_ns, msg::to_pose3(m.pose))) return;   // out of order: the newer one counts
+    stance_foot = m.stance_foot == humanav_msg_FOOT_LEFT ? fsp::Foot::left : fsp::Foot::right;
+    stance_sole = msg::to_pose3(m.stance_foot_pose);
+    update_start();
+  }
+
+  /// The robot's centre for planning: beside the corrected stance sole (thesis 5.3.1: plans start
+  /// from the stance foot; the executor squares the other foot up beside it before it asks).
+  void update_start() {
+    const auto newest = poses.newest_odometry_stamp();
+    if (!newest || !stance_sole) return;
+    const auto correction = poses.correction_at(*newest);
+    if (!correction) return;
+    const Pose2 sole = humanav::geometry::to_pose2(*correction * *stance_sole);
+    fsp::FootState standing;
+    standing.sole = sole;
+    standing.stance = stance_foot;
+    pose = fsp::FootstepPlanner::centre_of(standing);
+  }
+
   void replan(const char* trigger) {
     if (!goal || !terrain || !pose) return;
+    // Unknown is free (thesis 5.5): a start or goal beyond the cells seen so far gets unknown cells.
+    const double margin = 0.5;
+    const double x0 = std::min(pose->x, goal->x) - margin, x1 = std::max(pose->x, goal->x) + margin;
+    const double y0 = std::min(pose->y, goal->y) - margin, y1 = std::max(pose->y, goal->y) + margin;
+    if (x0 < terrain->origin_x || y0 < terrain->origin_y || x1 > terrain->origin_x + terrain->width * terrain->resolution ||
+        y1 > terrain->origin_y + terrain->height * terrain->resolution)
+      terrain = fsp::TerrainMap::from(humanav::grid::covering(*terrain, x0, y0, x1, y1));
     plan = planner->plan(*terrain, *pose, *goal);
     if (!plan->ok()) return publish_failure(goal_id, std::string(fsp::status_name(plan->status)) + ": " + plan->reason);
     component.log().info("goal {} ({}): {} footsteps, {:.1f} s of walking, eps {:.2f}, first after {:.3f} s, {} states",
@@ -166,6 +227,8 @@ struct FootstepNode {
   std::string pose_source;
   fsp::PlannerOptions options;
   std::string ihm_cache;
+  int median_radius = 2;
+  bool replan_when_invalid = true;
   fsp::IhmSet ihms;
   std::unique_ptr<fsp::FootstepPlanner> planner;
   std::optional<fsp::TerrainMap> terrain;
@@ -177,8 +240,11 @@ struct FootstepNode {
   dds::Reader<humanav_msg_Heightmap> heightmap;
   dds::Reader<humanav_msg_Goal> goal_in;
   std::unique_ptr<dds::Reader<humanav_msg_PoseEstimate>> localization;
-  std::unique_ptr<dds::Reader<humanav_msg_Odometry>> odometry;
+  std::unique_ptr<dds::Reader<humanav_msg_Odometry>> corrected, odometry;
   dds::Writer<humanav_msg_FootstepPlan> plan_out;
+  humanav::robot::MapPoseTracker poses;
+  std::optional<humanav::geometry::Pose3> stance_sole;
+  fsp::Foot stance_foot = fsp::Foot::right;
 };
 
 }  // namespace

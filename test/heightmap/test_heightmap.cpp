@@ -183,3 +183,33 @@ TEST_F(BuilderFixture, WithoutAnEstimateTheCloudGoesInAfterTheWaitAndSaysSo) {
 }
 
 }  // namespace
+
+TEST(HeightGridMedian, RemovesSingleCellNoiseAndKeepsEdgesAndUnknownCells) {
+  auto g = humanav::grid::HeightGrid::unknown(0.004, 0, 0, 40, 20);
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 30; ++x) {   // columns 30.. stay unknown
+      g.heights[g.index(x, y)] = x >= 15 ? 0.05f : 0.0f;   // a 5 cm step at column 15
+      g.variances[g.index(x, y)] = 1e-6f;
+    }
+  g.heights[g.index(5, 10)] = 0.01f;   // a 1 cm spike in one cell
+  const auto m = humanav::grid::median_filtered(g, 2, 5);
+  EXPECT_FLOAT_EQ(m.heights[m.index(5, 10)], 0.0f);
+  EXPECT_FLOAT_EQ(m.heights[m.index(14, 10)], 0.0f);    // the edge stays where it was
+  EXPECT_FLOAT_EQ(m.heights[m.index(15, 10)], 0.05f);
+  EXPECT_TRUE(std::isnan(m.heights[m.index(35, 10)]));
+  EXPECT_FLOAT_EQ(m.variances[m.index(5, 10)], 1e-6f);
+}
+
+TEST(HeightGridCovering, GrowsWithUnknownCellsOnTheSameLattice) {
+  auto g = humanav::grid::HeightGrid::unknown(0.01, 0.0, 0.0, 10, 10);
+  g.heights[g.index(3, 4)] = 0.02f;
+  g.variances[g.index(3, 4)] = 1e-6f;
+  const auto c = humanav::grid::covering(g, -0.05, 0.02, 0.3, 0.08);
+  EXPECT_NEAR(c.origin_x, -0.05, 1e-12);
+  EXPECT_NEAR(c.origin_y, 0.0, 1e-12);
+  EXPECT_EQ(c.width, 35);
+  EXPECT_EQ(c.height, 10);
+  EXPECT_FLOAT_EQ(*c.height_at(0.035, 0.045), 0.02f);   // the same cell, moved by 5 columns
+  EXPECT_FALSE(c.height_at(0.25, 0.05));
+  EXPECT_EQ(humanav::grid::covering(g, 0.01, 0.01, 0.05, 0.05).width, 10);   // inside: unchanged
+}

@@ -1,4 +1,4 @@
-// Contracts of planner2d, navigator and mapping as black boxes over DDS: answers on plan/path,
+// Contracts of planner2d, navigator (velocity and footstep mode) and mapping as black boxes over DDS: answers on plan/path,
 // nav/status and control/walk, and the bad-input rules of issue 5 (malformed or impossible goals
 // answered with a failed status and the reason, bad grids and clouds dropped with a log line while
 // the component keeps running).
@@ -220,5 +220,89 @@ TEST(NavigationContract, MappingDropsBadCloudsAndKeepsRunning) {
   }, 5s);
   EXPECT_TRUE(h) << node.output_text();
   EXPECT_TRUE(node.running());
+  EXPECT_TRUE(node.stop().success()) << node.output_text();
+}
+
+namespace {
+
+void write_odometry(humanav::dds::Writer<humanav_msg_Odometry>& w, int64_t stamp, const Pose2& stance_sole) {
+  msg::Owned<humanav_msg_Odometry> o;
+  o->header.stamp_ns = stamp;
+  msg::assign(o->header.frame_id, "odom");
+  o->pose = msg::to_pose_msg(humanav::geometry::to_pose3(Pose2{stance_sole.x, stance_sole.y + 0.0475, stance_sole.theta}, 0.33));
+  o->stance_foot = humanav_msg_FOOT_RIGHT;
+  o->stance_foot_pose = msg::to_pose_msg(humanav::geometry::to_pose3(stance_sole));
+  w.write(*o);
+}
+
+}  // namespace
+
+// Thesis 5.5 over DDS: the navigator in footstep mode looks left and right before it asks for a
+// plan, asks plan/footstep_goal, executes two footsteps of the plan on control/footsteps, and
+// refuses a goal in the wrong frame with the reason.
+TEST(NavigationContract, FootstepNavigatorLooksAsksAndSteps) {
+  const int domain = contract::unique_domain();
+  contract::Bus bus(domain);
+  auto status = bus.reader(topics::nav_status);
+  auto head = bus.reader(topics::control_joint_trajectory);
+  auto requests = bus.reader(topics::plan_footstep_goal);
+  auto steps = bus.reader(topics::control_footsteps);
+  auto goal = bus.writer(topics::nav_goal);
+  auto odometry = bus.writer(topics::odometry);
+  auto plans = bus.writer(topics::plan_footsteps);
+  contract::ComponentUnderTest node("navigator", domain, "control: footsteps\nfootsteps: {update_timeout_s: 0.5}\n");
+  ASSERT_TRUE(status->wait_for_writers(1, 10s)) << node.output_text();
+  ASSERT_TRUE(goal.wait_for_readers(1, 10s));
+  ASSERT_TRUE(odometry.wait_for_readers(1, 10s));
+  int64_t stamp = 1'000'000'000;
+  auto tick = [&](double seconds) {   // odometry at 50 Hz: the navigator's clock
+    for (int i = 0; i < static_cast<int>(seconds * 50); ++i) {
+      stamp += 20'000'000;
+      write_odometry(odometry, stamp, {0, -0.0475, 0});
+      std::this_thread::sleep_for(2ms);
+    }
+  };
+  tick(0.2);
+
+  write_goal(goal, 1, 1.0, 0.0, "map");   // the heightmap's frame is odom
+  auto refused = bus.wait_for(*status, [](const humanav_msg_NavigationStatus& m) {
+    return m.goal_id == 1 && m.state == humanav_msg_NAV_FAILED;
+  }, 10s);
+  ASSERT_TRUE(refused) << node.output_text();
+  EXPECT_NE(std::string(msg::view(refused->data->reason)).find("'odom'"), std::string::npos);
+
+  write_goal(goal, 2, 0.4, 0.0, "odom");
+  ASSERT_TRUE(bus.wait_for(*status, [](const humanav_msg_NavigationStatus& m) {
+    return m.goal_id == 2 && m.state == humanav_msg_NAV_PLANNING;
+  }, 10s)) << node.output_text();
+  tick(5.0);   // the views (about 4 s), then no depth_odometry answer within 0.5 s: it goes on
+  std::vector<double> yaws;
+  for (auto& h : head->take())
+    if (h.data->points._length == 1) yaws.push_back(h.data->points._buffer[0].positions._buffer[0]);
+  ASSERT_GE(yaws.size(), 2u) << node.output_text();
+  EXPECT_NEAR(yaws[0], 17 * M_PI / 180, 1e-9);
+  EXPECT_NEAR(yaws[1], -17 * M_PI / 180, 1e-9);
+  auto request = bus.wait_for(*requests, [](const humanav_msg_Goal&) { return true; }, 5s);
+  ASSERT_TRUE(request) << node.output_text();
+  EXPECT_EQ(std::string(msg::view(request->data->header.frame_id)), "odom");
+
+  // A found plan of three planar steps: the first two go out as one command.
+  msg::Owned<humanav_msg_FootstepPlan> plan;
+  msg::assign(plan->header.frame_id, "odom");
+  plan->goal_id = request->data->id;
+  plan->epsilon = 1.0;
+  auto dst = msg::resize(plan->steps, 3);
+  for (int i = 0; i < 3; ++i) {
+    dst[i].foot = i % 2 ? humanav_msg_FOOT_RIGHT : humanav_msg_FOOT_LEFT;
+    dst[i].pose = msg::to_msg(Pose2{0.06 * (i + 1), i % 2 ? -0.0475 : 0.0475, 0});
+    dst[i].action = humanav_msg_STEP_PLANAR;
+  }
+  plans.write(*plan);
+  auto command = bus.wait_for(*steps, [](const humanav_msg_FootstepCommand&) { return true; }, 5s);
+  ASSERT_TRUE(command) << node.output_text();
+  ASSERT_EQ(command->data->steps._length, 2u);
+  EXPECT_EQ(command->data->steps._buffer[0].swing_foot, humanav_msg_FOOT_LEFT);
+  EXPECT_NEAR(command->data->steps._buffer[0].displacement.x, 0.06, 1e-6);
+  EXPECT_NEAR(command->data->steps._buffer[0].displacement.y, 0.095, 1e-6);
   EXPECT_TRUE(node.stop().success()) << node.output_text();
 }

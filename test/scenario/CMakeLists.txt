@@ -3,7 +3,7 @@
 # ground truth. The full scenarios run in ./humanav bench nav; ctest runs a short one (label scenario).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 humanav_executable(humanav_nav_scenario SOURCES nav_scenario.cpp
-  DEPS humanav_dds humanav_msg_conv humanav_msg_grid humanav_process humanav_grid yaml-cpp CLI11::CLI11
+  DEPS humanav_dds humanav_msg_conv humanav_msg_grid humanav_msg_heightmap humanav_process humanav_grid yaml-cpp CLI11::CLI11
        opencv_imgproc opencv_imgcodecs)
 
 add_test(NAME scenario_nav_short
@@ -12,7 +12,8 @@ add_test(NAME scenario_nav_short
           --output-dir ${CMAKE_BINARY_DIR}/test-output/scenario_nav)
 set_tests_properties(scenario_nav_short PROPERTIES LABELS scenario TIMEOUT 200 RUN_SERIAL TRUE)
 add_dependencies(humanav_nav_scenario humanav_launch humanav_sim_node humanav_map_server_node
-  humanav_localization_node humanav_mapping_node humanav_planner2d_node humanav_navigator_node)
+  humanav_localization_node humanav_mapping_node humanav_planner2d_node humanav_navigator_node
+  humanav_depth_odometry_node humanav_heightmap_node humanav_footstep_planner_node)
 humanav_executable(humanav_nav_summary SOURCES nav_summary.cpp DEPS yaml-cpp CLI11::CLI11)
 # Bad goals (inside a wall, off the map) on the running stack: answered with NAV_FAILED and the reason.
 add_test(NAME scenario_nav_bad_goal

@@ -5,9 +5,9 @@
 
 namespace humanav::msg {
 
-std::string validate_goal(const humanav_msg_Goal& goal) {
-  if (view(goal.header.frame_id) != "map")
-    return "goal frame '" + std::string(view(goal.header.frame_id)) + "' is not 'map'";
+std::string validate_goal(const humanav_msg_Goal& goal, std::string_view frame) {
+  if (view(goal.header.frame_id) != frame)
+    return "goal frame '" + std::string(view(goal.header.frame_id)) + "' is not '" + std::string(frame) + "'";
   if (!is_valid(goal.pose)) return "goal pose is not finite or its orientation is not a unit quaternion";
   if (!std::isfinite(goal.position_tolerance) || goal.position_tolerance <= 0)
     return "goal position tolerance must be positive and finite";

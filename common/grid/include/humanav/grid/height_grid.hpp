@@ -54,4 +54,14 @@ struct HeightGrid {
   double center_y(int y) const { return origin_y + (y + 0.5) * resolution; }
 };
 
+/// Every known cell replaced by the median of the known cells within `radius` cells (a
+/// (2 radius + 1)^2 window), when at least `min_known` of them are known; unknown cells stay
+/// unknown, variances are kept. Removes single-cell measurement noise (a depth camera's per-cell
+/// maxima far away) and keeps edges wider than the window (a median does not blur a step).
+HeightGrid median_filtered(const HeightGrid& g, int radius, int min_known);
+
+/// `g` on the same lattice, grown with unknown cells to cover [xmin, xmax] x [ymin, ymax] (a
+/// planner treats unknown cells as free, thesis 5.5: a goal beyond what was seen is plannable).
+HeightGrid covering(const HeightGrid& g, double xmin, double ymin, double xmax, double ymax);
+
 }  // namespace humanav::grid

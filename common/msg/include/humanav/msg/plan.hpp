@@ -6,13 +6,15 @@
 #include <humanav/msg/types.hpp>
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace humanav::msg {
 
 /// Why a goal cannot be used (empty when fine): frame other than "map", non-finite or
 /// non-unit pose, negative or non-finite tolerances.
-std::string validate_goal(const humanav_msg_Goal& goal);
+/// Why a goal is unusable (empty when fine): frame, pose, tolerances.
+std::string validate_goal(const humanav_msg_Goal& goal, std::string_view frame = "map");
 /// The goal's planar pose (x, y and the yaw of its orientation).
 geometry::Pose2 goal_pose2(const humanav_msg_Goal& goal);
 

@@ -1,8 +1,9 @@
 #pragma once
 // The navigator's control layer: it turns "follow this plan to this goal" into commands for the
 // robot's walking controller. Pluggable: PurePursuitController drives control/walk with velocity
-// commands (thesis chapter 4); a footstep-plan executor (chapter 5) implements the same interface
-// and fills ControlOutput::footsteps for control/footsteps instead.
+// commands (thesis chapter 4). Footstep plans (chapter 5) need stops, head views and replanning
+// from where the feet are, which a path follower does not have: FootstepExecutor
+// (footstep_executor.hpp) is the navigator's second mode, not a MotionController.
 
 #include <humanav/geometry/se3.hpp>
 
@@ -26,15 +27,8 @@ struct Velocity {
   bool is_stop() const { return vx == 0 && vy == 0 && vtheta == 0; }
 };
 
-/// A relative footstep for control/footsteps (chapter 5 executors; unused by velocity control).
-struct RelativeStep {
-  bool left = true;                  // swing foot
-  geometry::Pose2 displacement;      // relative to the stance foot
-};
-
 struct ControlOutput {
   std::optional<Velocity> velocity;                   // send on control/walk
-  std::optional<std::vector<RelativeStep>> footsteps; // send on control/footsteps
   bool arrived = false;                               // at the goal within its tolerances, stopped
   double distance_to_goal = 0;
 };

@@ -1,0 +1,176 @@
+#pragma once
+// Navigation in clutter (thesis 5.5) as a state machine without DDS: the navigator's chapter-5
+// mode. For a goal it
+//   1. stands, looks left and right (head yaw +-17 deg, camera 50 deg down) so that
+//      depth_odometry and the heightmap get a combined cloud (5.5), and waits for both updates;
+//   2. asks the footstep planner for a plan from where the feet are (feet side by side: it first
+//      squares up with one sideways step when they are not);
+//   3. executes the plan with the walking engine, two footsteps at a time (a T-step with its
+//      step-over / onto / down is one chunk), each chunk's first step aimed from the measured
+//      stance sole at the planned landing so that slip does not accumulate;
+//   4. pauses after every chunk, records the two views again, the centre of the two views turned
+//      toward the next unknown area along the plan, and checks the plan: the planner reports a
+//      plan the new heightmap invalidates; a stance sole too far from its planned pose, or a foot
+//      that is not where the plan continues, also needs a new plan;
+//   5. stops when the feet's centre is within the goal's tolerance.
+// Its clock is the stamps it is given (sim time). Poses are in the plan's frame (the heightmap's:
+// the drift-corrected odom frame of depth_odometry).
+
+#include <humanav/grid/height_grid.hpp>
+#include <humanav/navigator/motion_controller.hpp>
+#include <humanav/navigator/navigator.hpp>
+#include <humanav/robot/odometry.hpp>
+#include <humanav/robot/step_limits.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace humanav::navigator {
+
+using robot::Foot;
+
+enum class StepAction { planar, t_step, over, onto, down };
+const char* step_action_name(StepAction a);
+
+/// One footstep of a plan (plan/footsteps): where the swing foot's sole lands.
+struct PlanStep {
+  Foot foot = Foot::left;
+  geometry::Pose2 pose;
+  double z = 0;
+  StepAction action = StepAction::planar;
+  double height = 0;          // onto / down: landing minus stance height (m)
+};
+
+/// Both soles in the plan frame; the stance foot is the one that landed last.
+struct Feet {
+  geometry::Pose2 left, right;
+  Foot stance = Foot::right;
+  const geometry::Pose2& sole(Foot f) const { return f == Foot::left ? left : right; }
+  /// The robot's centre: midway between the soles, heading their mean.
+  geometry::Pose2 centre() const;
+};
+
+struct FootstepExecutorOptions {
+  int steps_per_stop = 2;                        // thesis 5.5: views every second step
+  double view_yaw = 17.0 * M_PI / 180;           // thesis 5.5: +-17 deg
+  double head_pitch = 20.0 * M_PI / 180;         // + the RGB-D mount's 30 deg = 50 deg down
+  double max_look_yaw = 40.0 * M_PI / 180;       // the views' centre turns at most this far toward unknown cells
+  double look_ahead = 1.0;                       // m of the remaining plan searched for unknown cells
+  double settle_s = 0.3;                         // after a chunk before the head turns (the views wait 0.5 s, 5.5)
+  double turn_s = 0.6, hold_s = 0.8, sweep_s = 1.0, return_s = 0.5;   // head motion and view times
+  double update_timeout_s = 4.0;                 // after the views: wait this long for depth_odometry + heightmap
+  double plan_timeout_s = 30.0;                  // for the planner's answer
+  double walk_timeout_s = 40.0;                  // for a chunk
+  double max_deviation = 0.03;                   // m, stance sole vs plan before planar steps ...
+  double max_deviation_yaw = 8.0 * M_PI / 180;
+  double max_special_deviation = 0.012;          // ... and before a T-step with its special action
+  double max_special_deviation_yaw = 4.0 * M_PI / 180;
+  double separation = 0.095;                     // m between standing soles (nao.md)
+  double together_tolerance = 0.015;             // m: feet this close to side by side need no squaring up
+  double together_yaw_tolerance = 5.0 * M_PI / 180;
+  int max_plan_failures = 3;                     // consecutive empty plans: the goal fails
+  robot::NaoStepLimits limits;
+};
+
+std::string validate(const FootstepExecutorOptions& options);
+
+/// A relative footstep for control/footsteps.
+struct FootstepOut {
+  Foot swing = Foot::left;
+  geometry::Pose2 displacement;   // swing sole relative to the stance sole at landing
+  StepAction action = StepAction::planar;
+  double height = 0;
+};
+
+struct HeadCommand {
+  uint32_t id = 0;
+  double yaw = 0, pitch = 0, seconds = 0.5;
+};
+
+struct FootstepCommandOut {
+  uint32_t id = 0;
+  std::vector<FootstepOut> steps;
+};
+
+struct PlanRequest {
+  uint32_t id = 0;                 // plan/footstep_goal id; the planner answers with it
+  geometry::Pose2 goal;
+  double position_tolerance = 0.1, yaw_tolerance = M_PI;
+};
+
+struct ExecutorOutput {
+  std::optional<Status> status;
+  std::optional<FootstepCommandOut> footsteps;
+  std::optional<HeadCommand> head;
+  std::optional<PlanRequest> request;
+  std::vector<std::string> notes;   // worth a log line (why a replan, a fallback ...)
+};
+
+class FootstepExecutor {
+ public:
+  explicit FootstepExecutor(const FootstepExecutorOptions& options = {});
+
+  /// A new goal in the plan frame (replaces the current one); `invalid` non-empty: refused.
+  ExecutorOutput on_goal(const GoalSpec& goal, const std::string& invalid = "");
+  /// The planner's answer to request `request_id`: `found` false: no plan (`reason` if known);
+  /// found and empty: the robot already stands at the goal.
+  ExecutorOutput on_plan(uint32_t request_id, std::vector<PlanStep> steps, const std::string& reason = "", bool found = true);
+  /// Where the feet are now (plan frame).
+  void on_feet(const Feet& feet) { feet_ = feet; }
+  /// depth_odometry published the pose of a stop (the stamp of its combined cloud).
+  void on_measurement(int64_t stamp_ns) { measurement_ns_ = std::max(measurement_ns_, stamp_ns); }
+  /// A new heightmap (plan frame) with its stamp.
+  void on_heightmap(int64_t stamp_ns, std::shared_ptr<const grid::HeightGrid> map);
+  /// The walking controller's status: `done` when it stands after the command `command_id`.
+  enum class Walk { idle, walking, done, rejected, fallen, moving_joints };
+  ExecutorOutput on_walk_status(uint32_t command_id, Walk state, uint32_t steps_done, const std::string& reason);
+  /// Time passes (sim clock, e.g. at every odometry sample).
+  ExecutorOutput tick(int64_t now_ns);
+
+  const Status& status() const { return status_; }
+  bool active() const;
+  /// The plan being executed and the index of its next step (tests, plots).
+  const std::vector<PlanStep>& plan() const { return plan_; }
+  size_t next_step() const { return next_; }
+
+ private:
+  enum class Phase { idle, looking, awaiting_update, requesting, walking, done };
+  enum class After { decide, request };
+
+  ExecutorOutput set_state(NavState s, std::string reason, ExecutorOutput out = {});
+  ExecutorOutput start_looking(ExecutorOutput out);
+  ExecutorOutput decide(ExecutorOutput out);
+  ExecutorOutput request_plan(ExecutorOutput out);
+  ExecutorOutput send_chunk(ExecutorOutput out);
+  ExecutorOutput square_up(ExecutorOutput out);
+  ExecutorOutput fail(const std::string& why, ExecutorOutput out = {});
+  std::optional<std::string> why_replan() const;
+  bool feet_together() const;
+  bool at_goal() const;
+  double look_centre() const;
+  HeadCommand head(double yaw, double seconds);
+
+  FootstepExecutorOptions options_;
+  Status status_;
+  GoalSpec goal_;
+  Phase phase_ = Phase::idle;
+  int64_t now_ns_ = 0, phase_since_ns_ = 0;
+  int look_stage_ = 0;
+  double look_yaw_ = 0;                // centre of the current views
+  std::optional<Feet> feet_;
+  std::shared_ptr<const grid::HeightGrid> map_;
+  int64_t map_ns_ = -1, measurement_ns_ = -1;
+  std::vector<PlanStep> plan_;
+  size_t next_ = 0;                    // next plan step to execute
+  bool have_plan_ = false;
+  std::string invalidated_;            // why the current plan must be replaced (empty: it is fine)
+  uint32_t request_id_ = 0, pending_request_ = 0, command_id_ = 0, chunk_id_ = 0;
+  size_t chunk_steps_ = 0;
+  int plan_failures_ = 0;
+  bool squaring_ = false;
+};
+
+}  // namespace humanav::navigator

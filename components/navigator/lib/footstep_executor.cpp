@@ -1,0 +1,346 @@
+#include <humanav/navigator/footstep_executor.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace humanav::navigator {
+
+using geometry::Pose2;
+
+namespace {
+
+constexpr double kDeg = 180 / M_PI;
+
+int64_t ns(double seconds) { return static_cast<int64_t>(std::llround(seconds * 1e9)); }
+
+using robot::format_cm;
+
+/// The step in the controller's outward convention (a right swing foot mirrored).
+Pose2 outward(Foot swing, const Pose2& d) { return swing == Foot::left ? d : Pose2{d.x, -d.y, -d.theta}; }
+
+bool is_special(StepAction a) { return a == StepAction::over || a == StepAction::onto || a == StepAction::down; }
+
+}  // namespace
+
+const char* step_action_name(StepAction a) {
+  switch (a) {
+    case StepAction::planar: return "planar";
+    case StepAction::t_step: return "T-step";
+    case StepAction::over: return "step-over";
+    case StepAction::onto: return "step-onto";
+    case StepAction::down: return "step-down";
+  }
+  return "?";
+}
+
+Pose2 Feet::centre() const {
+  const double heading = std::atan2(std::sin(left.theta) + std::sin(right.theta), std::cos(left.theta) + std::cos(right.theta));
+  return {0.5 * (left.x + right.x), 0.5 * (left.y + right.y), heading};
+}
+
+std::string validate(const FootstepExecutorOptions& o) {
+  if (o.steps_per_stop < 1) return "steps_per_stop must be >= 1";
+  if (!(o.view_yaw > 0 && o.view_yaw < M_PI / 2)) return "view_yaw must be in (0, 90) deg";
+  if (!(o.max_look_yaw >= 0 && o.max_look_yaw + o.view_yaw < 2.0)) return "max_look_yaw + view_yaw must stay within the head's yaw range (2.0 rad)";
+  for (double t : {o.settle_s, o.turn_s, o.hold_s, o.sweep_s, o.return_s, o.update_timeout_s, o.plan_timeout_s, o.walk_timeout_s})
+    if (!(t > 0)) return "times must be positive";
+  if (!(o.max_deviation > 0 && o.max_special_deviation > 0 && o.together_tolerance > 0)) return "tolerances must be positive";
+  if (!(o.separation > 0.08 && o.separation < 0.2)) return "separation must be in (0.08, 0.2) m";
+  if (o.max_plan_failures < 1) return "max_plan_failures must be >= 1";
+  return "";
+}
+
+FootstepExecutor::FootstepExecutor(const FootstepExecutorOptions& options) : options_(options) {}
+
+bool FootstepExecutor::active() const {
+  return status_.state == NavState::planning || status_.state == NavState::executing || status_.state == NavState::replanning;
+}
+
+ExecutorOutput FootstepExecutor::set_state(NavState s, std::string reason, ExecutorOutput out) {
+  status_.state = s;
+  status_.reason = std::move(reason);
+  if (feet_) {
+    const Pose2 c = feet_->centre();
+    status_.distance_to_goal = std::hypot(goal_.pose.x - c.x, goal_.pose.y - c.y);
+  }
+  out.status = status_;
+  return out;
+}
+
+ExecutorOutput FootstepExecutor::fail(const std::string& why, ExecutorOutput out) {
+  phase_ = Phase::done;
+  have_plan_ = false;
+  return set_state(NavState::failed, why, std::move(out));
+}
+
+HeadCommand FootstepExecutor::head(double yaw, double seconds) { return {++command_id_, yaw, options_.head_pitch, seconds}; }
+
+ExecutorOutput FootstepExecutor::on_goal(const GoalSpec& goal, const std::string& invalid) {
+  goal_ = goal;
+  status_ = Status{};
+  status_.goal_id = goal.id;
+  have_plan_ = false;
+  plan_.clear();
+  next_ = 0;
+  plan_failures_ = 0;
+  invalidated_.clear();
+  if (!invalid.empty()) return fail("goal refused: " + invalid);
+  if (phase_ == Phase::walking) {   // the running chunk finishes first; then the new goal is planned
+    squaring_ = false;
+    return set_state(NavState::planning, "finishing the current steps");
+  }
+  return start_looking(set_state(NavState::planning, "looking at the terrain"));
+}
+
+ExecutorOutput FootstepExecutor::start_looking(ExecutorOutput out) {
+  phase_ = Phase::looking;
+  phase_since_ns_ = now_ns_;
+  look_stage_ = 0;
+  look_yaw_ = look_centre();
+  return out;
+}
+
+void FootstepExecutor::on_heightmap(int64_t stamp_ns, std::shared_ptr<const grid::HeightGrid> map) {
+  map_ = std::move(map);
+  map_ns_ = std::max(map_ns_, stamp_ns);
+}
+
+/// Thesis 5.5: "the robot actively looks in direction of the next unknown area along the path".
+/// The bearing (from the feet's centre, relative to their heading) of the first planned landing
+/// within look_ahead whose footprint centre is an unknown heightmap cell; 0 when all are known.
+double FootstepExecutor::look_centre() const {
+  if (!feet_ || !map_ || !have_plan_) return 0;
+  const Pose2 c = feet_->centre();
+  for (size_t i = next_; i < plan_.size(); ++i) {
+    const Pose2& p = plan_[i].pose;
+    if (std::hypot(p.x - c.x, p.y - c.y) > options_.look_ahead) break;
+    if (map_->height_at(p.x, p.y)) continue;   // known (cells off the map count as unknown)
+    const double bearing = geometry::normalize_angle(std::atan2(p.y - c.y, p.x - c.x) - c.theta);
+    return std::clamp(bearing, -options_.max_look_yaw, options_.max_look_yaw);
+  }
+  return 0;
+}
+
+ExecutorOutput FootstepExecutor::tick(int64_t now_ns) {
+  now_ns_ = now_ns;
+  ExecutorOutput out;
+  if (!active()) return out;
+  const double in_phase = 1e-9 * static_cast<double>(now_ns - phase_since_ns_);
+  const auto& o = options_;
+  switch (phase_) {
+    case Phase::looking: {
+      // Stand (settle), look left, hold, sweep right, hold, look back at the centre.
+      const double t_left = o.settle_s, t_right = t_left + o.turn_s + o.hold_s, t_back = t_right + o.sweep_s + o.hold_s;
+      if (look_stage_ == 0 && in_phase >= t_left) out.head = head(look_yaw_ + o.view_yaw, o.turn_s), look_stage_ = 1;
+      else if (look_stage_ == 1 && in_phase >= t_right) out.head = head(look_yaw_ - o.view_yaw, o.sweep_s), look_stage_ = 2;
+      else if (look_stage_ == 2 && in_phase >= t_back) out.head = head(look_yaw_, o.return_s), look_stage_ = 3;
+      else if (look_stage_ == 3 && in_phase >= t_back + o.return_s) {
+        phase_ = Phase::awaiting_update;
+        look_stage_ = 4;
+      }
+      return out;
+    }
+    case Phase::awaiting_update: {
+      // The combined cloud of this stop is stamped within it; the heightmap integrates it after.
+      const int64_t stop_start = phase_since_ns_;
+      const bool measured = measurement_ns_ > stop_start && map_ns_ >= measurement_ns_;
+      const double waited = in_phase - (o.settle_s + o.turn_s + 2 * o.hold_s + o.sweep_s + o.return_s);
+      if (!measured && waited < o.update_timeout_s) return out;
+      if (!measured)
+        out.notes.push_back("no depth_odometry pose and heightmap from the views of this stop within " +
+                            std::to_string(o.update_timeout_s).substr(0, 3) + " s: going on with odometry and the last map");
+      return decide(std::move(out));
+    }
+    case Phase::requesting:
+      if (in_phase > o.plan_timeout_s) return fail("no footstep plan within " + std::to_string(static_cast<int>(o.plan_timeout_s)) + " s");
+      return out;
+    case Phase::walking:
+      if (in_phase > o.walk_timeout_s) return fail("the walking controller did not finish the steps within " +
+                                                   std::to_string(static_cast<int>(o.walk_timeout_s)) + " s");
+      return out;
+    case Phase::idle:
+    case Phase::done:
+      return out;
+  }
+  return out;
+}
+
+bool FootstepExecutor::at_goal() const {
+  if (!feet_) return false;
+  const Pose2 c = feet_->centre();
+  return std::hypot(goal_.pose.x - c.x, goal_.pose.y - c.y) <= goal_.position_tolerance &&
+         (goal_.yaw_tolerance >= M_PI || std::abs(geometry::normalize_angle(c.theta - goal_.pose.theta)) <= goal_.yaw_tolerance);
+}
+
+bool FootstepExecutor::feet_together() const {
+  if (!feet_) return false;
+  const Foot stance = feet_->stance, other = robot::other_foot(stance);
+  const Pose2 rel = geometry::relative(feet_->sole(stance), feet_->sole(other));
+  const double side = other == Foot::left ? 1 : -1;
+  return std::abs(rel.x) <= options_.together_tolerance && std::abs(side * rel.y - options_.separation) <= options_.together_tolerance &&
+         std::abs(rel.theta) <= options_.together_yaw_tolerance;
+}
+
+/// Why the rest of the plan cannot be executed from where the feet are (nullopt: it can).
+std::optional<std::string> FootstepExecutor::why_replan() const {
+  if (!have_plan_) return std::string("no plan yet");
+  if (!invalidated_.empty()) return invalidated_;
+  if (next_ == 0) return std::nullopt;   // the plan starts from the feet as they stood when it was asked for
+  const PlanStep& next = plan_[next_];
+  const PlanStep& last = plan_[next_ - 1];
+  if (feet_->stance != last.foot) return std::string("the ") + robot::foot_name(feet_->stance) + " foot stands, the plan expected the " +
+                                         robot::foot_name(last.foot);
+  if (next.foot == last.foot) return std::string("the plan swings the stance foot");
+  const Pose2 actual = feet_->sole(last.foot);
+  const double off = std::hypot(actual.x - last.pose.x, actual.y - last.pose.y);
+  const double yaw = std::abs(geometry::normalize_angle(actual.theta - last.pose.theta));
+  const bool special = next.action == StepAction::t_step || is_special(next.action);
+  const double max_off = special ? options_.max_special_deviation : options_.max_deviation;
+  const double max_yaw = special ? options_.max_special_deviation_yaw : options_.max_deviation_yaw;
+  if (off > max_off || yaw > max_yaw)
+    return "the " + std::string(robot::foot_name(last.foot)) + " sole is " + format_cm(off) + " and " +
+           std::to_string(static_cast<int>(std::lround(yaw * kDeg))) + " deg from its planned pose (before a " +
+           step_action_name(next.action) + " at most " + format_cm(max_off) + ")";
+  return std::nullopt;
+}
+
+ExecutorOutput FootstepExecutor::decide(ExecutorOutput out) {
+  if (!feet_) return fail("the feet's poses are unknown (no odometry)", std::move(out));
+  if (squaring_) {
+    squaring_ = false;
+    return request_plan(std::move(out));
+  }
+  if (at_goal()) {
+    phase_ = Phase::done;
+    out.head = head(0, options_.return_s);
+    return set_state(NavState::succeeded, "", std::move(out));
+  }
+  if (have_plan_ && next_ >= plan_.size()) {
+    const Pose2 c = feet_->centre();
+    invalidated_ = "the plan is done but the goal is " + format_cm(std::hypot(goal_.pose.x - c.x, goal_.pose.y - c.y)) + " away";
+  }
+  const auto why = why_replan();
+  if (!why) return send_chunk(std::move(out));
+  if (have_plan_) {
+    out.notes.push_back("planning again: " + *why);
+    ++status_.replans;
+  }
+  have_plan_ = false;
+  invalidated_.clear();
+  if (!feet_together()) return square_up(std::move(out));
+  return request_plan(std::move(out));
+}
+
+ExecutorOutput FootstepExecutor::request_plan(ExecutorOutput out) {
+  phase_ = Phase::requesting;
+  phase_since_ns_ = now_ns_;
+  pending_request_ = ++request_id_;
+  out.request = PlanRequest{pending_request_, goal_.pose, goal_.position_tolerance, goal_.yaw_tolerance};
+  return set_state(status_.replans > 0 ? NavState::replanning : NavState::planning, "waiting for the footstep plan", std::move(out));
+}
+
+/// One sideways step that sets the other foot beside the stance foot, so that a new plan starts
+/// from the feet side by side (the footstep planner's start state, 5.3.1).
+ExecutorOutput FootstepExecutor::square_up(ExecutorOutput out) {
+  const Foot swing = robot::other_foot(feet_->stance);
+  FootstepOut step;
+  step.swing = swing;
+  step.displacement = {0, swing == Foot::left ? options_.separation : -options_.separation, 0};
+  chunk_id_ = ++command_id_;
+  chunk_steps_ = 1;
+  out.footsteps = FootstepCommandOut{chunk_id_, {step}};
+  out.notes.push_back(std::string("squaring up: the ") + robot::foot_name(swing) + " foot beside the " +
+                      robot::foot_name(feet_->stance) + " one before planning");
+  squaring_ = true;
+  phase_ = Phase::walking;
+  phase_since_ns_ = now_ns_;
+  return set_state(NavState::replanning, "squaring up before planning", std::move(out));
+}
+
+ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out) {
+  // A chunk: up to steps_per_stop planar steps, or a T-step with its special action (lead + trail).
+  size_t end = next_;
+  if (plan_[next_].action == StepAction::t_step) {
+    end = next_ + 1;
+    while (end < plan_.size() && is_special(plan_[end].action)) ++end;
+  } else {
+    while (end < plan_.size() && end - next_ < static_cast<size_t>(options_.steps_per_stop) &&
+           (plan_[end].action == StepAction::planar || is_special(plan_[end].action)))
+      ++end;
+  }
+  if (end == next_) end = next_ + 1;
+  FootstepCommandOut cmd;
+  for (size_t i = next_; i < end; ++i) {
+    const PlanStep& s = plan_[i];
+    // The first step is aimed from the measured stance sole at the planned landing (slip does
+    // not accumulate); the others follow the plan's relative geometry.
+    const Pose2 from = i == next_ ? feet_->sole(robot::other_foot(s.foot)) : plan_[i - 1].pose;
+    FootstepOut f{s.foot, geometry::relative(from, s.pose), s.action, s.height};
+    if (i == next_) {
+      const robot::StepRange& range = s.action == StepAction::planar ? options_.limits.planar
+                                      : s.action == StepAction::t_step ? options_.limits.t_step
+                                      : s.action == StepAction::over   ? options_.limits.over
+                                      : s.action == StepAction::onto   ? options_.limits.onto
+                                                                       : options_.limits.down;
+      if (auto bad = robot::step_range_violation(range, outward(s.foot, f.displacement))) {
+        if (s.action != StepAction::planar || next_ == 0) {
+          invalidated_ = "the corrected " + std::string(step_action_name(s.action)) + " is outside the controller's limits: " + *bad;
+          return decide(std::move(out));
+        }
+        f.displacement = geometry::relative(plan_[i - 1].pose, s.pose);   // the planned step (inside the limits)
+        out.notes.push_back("the corrected step leaves the controller's limits (" + *bad + "): the planned one instead");
+      }
+    }
+    cmd.steps.push_back(f);
+  }
+  chunk_id_ = cmd.id = ++command_id_;
+  chunk_steps_ = cmd.steps.size();
+  next_ = end;
+  out.footsteps = std::move(cmd);
+  phase_ = Phase::walking;
+  phase_since_ns_ = now_ns_;
+  return set_state(NavState::executing, "", std::move(out));
+}
+
+ExecutorOutput FootstepExecutor::on_plan(uint32_t request_id, std::vector<PlanStep> steps, const std::string& reason, bool found) {
+  if (!active() || request_id == 0 || request_id > request_id_) return {};
+  if (request_id != pending_request_ || phase_ != Phase::requesting) {
+    // An answer nobody waits for: the planner replanned on its own because a heightmap update
+    // invalidated the plan of this request (5.5). Its start is where the robot stood then; the
+    // executor replans from the feet at the next stop.
+    if (request_id == request_id_ && have_plan_)
+      invalidated_ = !found ? "the heightmap update invalidates the plan" : "the planner replaced the plan after a heightmap update";
+    return {};
+  }
+  ExecutorOutput out;
+  if (found && steps.empty()) {   // the planner finds the robot within the goal's tolerance
+    phase_ = Phase::done;
+    out.head = head(0, options_.return_s);
+    return set_state(NavState::succeeded, "", std::move(out));
+  }
+  if (steps.empty()) {
+    ++plan_failures_;
+    const std::string why = "no footstep plan" + (reason.empty() ? std::string() : ": " + reason);
+    if (plan_failures_ >= options_.max_plan_failures) return fail(why + " (" + std::to_string(plan_failures_) + " attempts)");
+    out.notes.push_back(why + "; looking again");
+    return start_looking(set_state(NavState::replanning, why, std::move(out)));
+  }
+  if (!feet_) return fail("the feet's poses are unknown (no odometry)");
+  plan_failures_ = 0;
+  plan_ = std::move(steps);
+  next_ = 0;
+  have_plan_ = true;
+  invalidated_.clear();
+  return send_chunk(std::move(out));
+}
+
+ExecutorOutput FootstepExecutor::on_walk_status(uint32_t command_id, Walk state, uint32_t steps_done, const std::string& reason) {
+  if (!active()) return {};
+  if (state == Walk::fallen) return fail("the robot fell");
+  if (phase_ != Phase::walking || command_id != chunk_id_) return {};
+  if (state == Walk::rejected) return fail("footsteps rejected by the walking controller: " + reason);
+  if (state != Walk::done || steps_done < chunk_steps_) return {};
+  return start_looking(ExecutorOutput{});
+}
+
+}  // namespace humanav::navigator

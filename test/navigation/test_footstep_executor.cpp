@@ -1,0 +1,293 @@
+// FootstepExecutor (thesis 5.5) against a scripted robot: views before planning, chunks of two
+// steps, slip correction of each chunk's first step, replanning on invalidation and deviation,
+// squaring up, the views turned toward unknown terrain, failures with reasons.
+#include <humanav/navigator/footstep_executor.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace nav = humanav::navigator;
+using humanav::geometry::Pose2;
+using nav::Foot;
+
+namespace {
+
+constexpr int64_t kMs = 1'000'000;
+
+/// A robot that executes footstep commands exactly (plus an optional slip per step) and stands.
+struct ScriptedRobot {
+  nav::Feet feet{{0, 0.0475, 0}, {0, -0.0475, 0}, Foot::right};
+  Pose2 slip{0, 0, 0};
+
+  void execute(const nav::FootstepCommandOut& c) {
+    for (const auto& s : c.steps) {
+      const Pose2 stance = feet.sole(humanav::robot::other_foot(s.swing));
+      Pose2 landed = humanav::geometry::compose(stance, s.displacement);
+      landed.x += slip.x, landed.y += slip.y, landed.theta += slip.theta;
+      (s.swing == Foot::left ? feet.left : feet.right) = landed;
+      feet.stance = s.swing;
+    }
+  }
+};
+
+/// A straight plan of planar steps of `length` from feet side by side at the origin; the last
+/// step closes the feet.
+std::vector<nav::PlanStep> straight_plan(int steps, double length = 0.08) {
+  std::vector<nav::PlanStep> plan;
+  Foot f = Foot::left;
+  for (int i = 0; i < steps; ++i) {
+    nav::PlanStep s;
+    s.foot = f;
+    s.pose = {length * (i + 1), f == Foot::left ? 0.0475 : -0.0475, 0};
+    plan.push_back(s);
+    f = humanav::robot::other_foot(f);
+  }
+  plan.back().pose.x = plan[plan.size() - 2].pose.x;
+  return plan;
+}
+
+class Harness {
+ public:
+  explicit Harness(nav::FootstepExecutorOptions o = {}) : executor(o) { executor.on_feet(robot.feet); }
+
+  /// Runs the clock for `seconds` in 10 ms ticks; answers walks, measurements and heightmaps.
+  void run(double seconds) {
+    for (int i = 0; i < static_cast<int>(seconds * 100); ++i) {
+      now += 10 * kMs;
+      handle(executor.tick(now));
+      if (pending_walk) {
+        robot.execute(*pending_walk);
+        executor.on_feet(robot.feet);
+        handle(executor.on_walk_status(pending_walk->id, nav::FootstepExecutor::Walk::done,
+                                       static_cast<uint32_t>(pending_walk->steps.size()), ""));
+        pending_walk.reset();
+      }
+      if (views == 2 && measure) {   // the second view of a stop: depth_odometry and the heightmap answer
+        executor.on_measurement(now);
+        executor.on_heightmap(now, map);
+        views = 0;
+      }
+    }
+  }
+
+  void handle(const nav::ExecutorOutput& out) {
+    if (out.status) statuses.push_back(*out.status);
+    if (out.request) requests.push_back(*out.request);
+    if (out.footsteps) commands.push_back(*out.footsteps), pending_walk = *out.footsteps;
+    if (out.head) {
+      heads.push_back(*out.head);
+      // The sweep to the second view: depth_odometry combines the two views once it holds.
+      if (out.head->seconds == nav::FootstepExecutorOptions{}.sweep_s) views = 2;
+    }
+    for (const auto& n : out.notes) notes.push_back(n);
+  }
+
+  ScriptedRobot robot;
+  nav::FootstepExecutor executor;
+  int64_t now = 0;
+  std::optional<nav::FootstepCommandOut> pending_walk;
+  std::vector<nav::Status> statuses;
+  std::vector<nav::PlanRequest> requests;
+  std::vector<nav::FootstepCommandOut> commands;
+  std::vector<nav::HeadCommand> heads;
+  std::vector<std::string> notes;
+  std::shared_ptr<const humanav::grid::HeightGrid> map;
+  int views = 0;
+  bool measure = true;
+};
+
+nav::GoalSpec goal_at(double x, double y = 0, uint32_t id = 1) {
+  nav::GoalSpec g;
+  g.id = id;
+  g.pose = {x, y, 0};
+  g.position_tolerance = 0.05;
+  return g;
+}
+
+}  // namespace
+
+TEST(FootstepExecutor, LooksLeftAndRightBeforeAskingForAPlan) {
+  Harness h;
+  h.handle(h.executor.on_goal(goal_at(0.4)));
+  EXPECT_EQ(h.executor.status().state, nav::NavState::planning);
+  h.run(2.0);
+  EXPECT_TRUE(h.requests.empty()) << "no plan before the views";
+  h.run(4.0);
+  ASSERT_EQ(h.heads.size(), 3u);
+  EXPECT_NEAR(h.heads[0].yaw, 17 * M_PI / 180, 1e-9);   // thesis 5.5: +-17 deg, camera 50 deg down
+  EXPECT_NEAR(h.heads[1].yaw, -17 * M_PI / 180, 1e-9);
+  EXPECT_NEAR(h.heads[2].yaw, 0, 1e-9);
+  EXPECT_NEAR(h.heads[0].pitch, 20 * M_PI / 180, 1e-9);
+  ASSERT_EQ(h.requests.size(), 1u);
+  EXPECT_NEAR(h.requests[0].goal.x, 0.4, 1e-12);
+}
+
+TEST(FootstepExecutor, ExecutesTwoStepsPerStopAndReachesTheGoal) {
+  Harness h;
+  h.handle(h.executor.on_goal(goal_at(0.4)));
+  h.run(6.0);
+  ASSERT_EQ(h.requests.size(), 1u);
+  h.handle(h.executor.on_plan(h.requests[0].id, straight_plan(6)));
+  h.run(30.0);
+  EXPECT_EQ(h.executor.status().state, nav::NavState::succeeded) << h.executor.status().reason;
+  ASSERT_EQ(h.commands.size(), 3u);
+  for (const auto& c : h.commands) EXPECT_EQ(c.steps.size(), 2u);
+  EXPECT_EQ(h.executor.status().replans, 0u);
+  EXPECT_NEAR(h.robot.feet.centre().x, 0.40, 1e-9);
+  // A stop (three head commands) after every chunk, plus the one before planning.
+  EXPECT_EQ(h.heads.size(), 3u * 4 + 1);   // the last: head back ahead at the goal
+}
+
+TEST(FootstepExecutor, AimsEachChunkFromTheMeasuredStanceSole) {
+  Harness h;
+  h.robot.slip = {-0.004, 0.0, 0.0};   // every landing 4 mm short (the simulated floor slips)
+  h.handle(h.executor.on_goal(goal_at(0.36)));
+  h.run(6.0);
+  h.handle(h.executor.on_plan(h.requests.at(0).id, straight_plan(7, 0.06)));
+  h.run(40.0);
+  ASSERT_GE(h.commands.size(), 2u);
+  // The second chunk starts from a stance 2 x 4 mm short of its plan: its first step is 8 mm longer.
+  EXPECT_NEAR(h.commands[1].steps[0].displacement.x, 0.06 + 0.008, 1e-9);
+  EXPECT_NEAR(h.commands[1].steps[1].displacement.x, 0.06, 1e-9);   // the rest follows the plan
+  EXPECT_EQ(h.executor.status().replans, 0u);
+}
+
+TEST(FootstepExecutor, ReplansFromFeetSideBySideWhenThePlanIsInvalidated) {
+  Harness h;
+  h.handle(h.executor.on_goal(goal_at(0.48)));
+  h.run(6.0);
+  const uint32_t first = h.requests.at(0).id;
+  h.handle(h.executor.on_plan(first, straight_plan(7)));
+  h.run(0.1);
+  ASSERT_EQ(h.commands.size(), 1u);
+  // The planner reports that a heightmap update invalidates the plan (an empty answer).
+  h.handle(h.executor.on_plan(first, {}, "", false));
+  h.run(8.0);
+  ASSERT_GE(h.commands.size(), 2u);
+  // After two steps the feet stand 8 cm apart: one sideways step squares them up first.
+  ASSERT_EQ(h.commands[1].steps.size(), 1u);
+  EXPECT_NEAR(h.commands[1].steps[0].displacement.x, 0, 1e-12);
+  EXPECT_NEAR(std::abs(h.commands[1].steps[0].displacement.y), 0.095, 1e-12);
+  ASSERT_EQ(h.requests.size(), 2u) << "then it asks again";
+  EXPECT_EQ(h.executor.status().replans, 1u);
+  EXPECT_EQ(h.executor.status().state, nav::NavState::replanning);
+}
+
+TEST(FootstepExecutor, ReplansWhenTheStanceSoleIsTooFarFromThePlan) {
+  Harness h;
+  h.robot.slip = {0.0, 0.03, 0.0};   // 3 cm sideways per step: more than max_deviation
+  h.handle(h.executor.on_goal(goal_at(0.48)));
+  h.run(6.0);
+  h.handle(h.executor.on_plan(h.requests.at(0).id, straight_plan(7)));
+  h.run(8.0);
+  ASSERT_FALSE(h.notes.empty());
+  bool said = false;
+  for (const auto& n : h.notes) said |= n.find("from its planned pose") != std::string::npos;
+  EXPECT_TRUE(said);
+  EXPECT_GE(h.executor.status().replans, 1u);
+}
+
+TEST(FootstepExecutor, KeepsATStepWithItsSpecialActionInOneChunk) {
+  Harness h;
+  h.handle(h.executor.on_goal(goal_at(0.5)));
+  h.run(6.0);
+  std::vector<nav::PlanStep> plan(3);
+  plan[0] = {Foot::left, {0.05, 0.06, M_PI / 2}, 0, nav::StepAction::t_step, 0};
+  plan[1] = {Foot::right, {0.45, -0.0475, 0}, 0, nav::StepAction::over, 0};
+  plan[2] = {Foot::left, {0.45, 0.0475, 0}, 0, nav::StepAction::over, 0};
+  h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+  ASSERT_EQ(h.commands.size(), 1u);
+  ASSERT_EQ(h.commands[0].steps.size(), 3u);
+  EXPECT_EQ(h.commands[0].steps[0].action, nav::StepAction::t_step);
+  EXPECT_EQ(h.commands[0].steps[2].action, nav::StepAction::over);
+}
+
+TEST(FootstepExecutor, TurnsTheViewsTowardUnknownTerrainAlongThePlan) {
+  nav::FootstepExecutorOptions o;
+  Harness h(o);
+  // Known floor everywhere except to the robot's left front.
+  auto map = std::make_shared<humanav::grid::HeightGrid>(humanav::grid::HeightGrid::unknown(0.01, -1, -1, 200, 200));
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 200; ++x) {
+      const double wx = map->center_x(x), wy = map->center_y(y);
+      if (!(wx > 0.1 && wy > 0.05)) map->heights[map->index(x, y)] = 0, map->variances[map->index(x, y)] = 1e-4;
+    }
+  h.map = map;
+  h.executor.on_heightmap(0, map);
+  h.handle(h.executor.on_goal(goal_at(0.3, 0.3)));
+  h.run(6.0);
+  // A plan that walks diagonally left into the unknown corner, facing ahead.
+  std::vector<nav::PlanStep> plan;
+  for (int i = 0; i < 8; ++i) {
+    const Foot f = i % 2 ? Foot::right : Foot::left;
+    plan.push_back({f, {0.05 * (i + 1), 0.04 * (i + 1) + (f == Foot::left ? 0.0475 : -0.0475), 0}, 0, nav::StepAction::planar, 0});
+  }
+  h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+  const size_t before = h.heads.size();
+  h.run(6.0);
+  ASSERT_GE(h.heads.size(), before + 2);
+  const double centre = 0.5 * (h.heads[before].yaw + h.heads[before + 1].yaw);
+  EXPECT_GT(centre, 10 * M_PI / 180) << "the views look left, toward the unknown cells";
+  EXPECT_LE(centre, o.max_look_yaw + 1e-9);
+  EXPECT_NEAR(h.heads[before].yaw - h.heads[before + 1].yaw, 2 * o.view_yaw, 1e-9);
+}
+
+TEST(FootstepExecutor, FailsWithTheReason) {
+  {
+    Harness h;
+    h.handle(h.executor.on_goal(goal_at(0.4), "goal frame 'map' is not 'odom'"));
+    EXPECT_EQ(h.executor.status().state, nav::NavState::failed);
+    EXPECT_NE(h.executor.status().reason.find("goal refused"), std::string::npos);
+  }
+  {
+    nav::FootstepExecutorOptions o;
+    o.max_plan_failures = 2;
+    Harness h(o);
+    h.handle(h.executor.on_goal(goal_at(0.4)));
+    h.run(6.0);
+    h.handle(h.executor.on_plan(h.requests.at(0).id, {}, "goal unreachable", false));
+    EXPECT_EQ(h.executor.status().state, nav::NavState::replanning);
+    h.run(12.0);
+    ASSERT_EQ(h.requests.size(), 2u);
+    h.handle(h.executor.on_plan(h.requests.at(1).id, {}, "goal unreachable", false));
+    EXPECT_EQ(h.executor.status().state, nav::NavState::failed);
+    EXPECT_NE(h.executor.status().reason.find("goal unreachable"), std::string::npos);
+  }
+  {
+    Harness h;
+    h.handle(h.executor.on_goal(goal_at(0.4)));
+    h.run(6.0);
+    h.handle(h.executor.on_plan(h.requests.at(0).id, straight_plan(5)));
+    h.handle(h.executor.on_walk_status(h.commands.at(0).id, nav::FootstepExecutor::Walk::rejected, 0, "step 0: too long"));
+    EXPECT_EQ(h.executor.status().state, nav::NavState::failed);
+    EXPECT_NE(h.executor.status().reason.find("too long"), std::string::npos);
+  }
+  {
+    Harness h;
+    h.measure = false;   // depth_odometry never answers: the executor goes on after the timeout, and says so
+    h.handle(h.executor.on_goal(goal_at(0.4)));
+    h.run(10.0);
+    ASSERT_EQ(h.requests.size(), 1u);
+    ASSERT_FALSE(h.notes.empty());
+    EXPECT_NE(h.notes[0].find("no depth_odometry pose"), std::string::npos);
+  }
+}
+
+TEST(FootstepExecutor, AnEmptyPlanThatWasFoundMeansAtTheGoal) {
+  Harness h;
+  h.handle(h.executor.on_goal(goal_at(0.1)));   // beyond its tolerance by the executor's measure, within by the planner's
+  h.run(6.0);
+  h.handle(h.executor.on_plan(h.requests.at(0).id, {}, "", true));
+  EXPECT_EQ(h.executor.status().state, nav::NavState::succeeded);
+}
+
+TEST(FootstepExecutor, OptionsAreValidated) {
+  nav::FootstepExecutorOptions o;
+  EXPECT_EQ(nav::validate(o), "");
+  o.steps_per_stop = 0;
+  EXPECT_NE(nav::validate(o), "");
+  o = {};
+  o.max_look_yaw = 1.9;
+  EXPECT_NE(nav::validate(o), "");
+}
