@@ -137,10 +137,15 @@ TEST(NavigationContract, NavigatorFollowsAPathAndFailsBadGoals) {
   ASSERT_TRUE(goal.wait_for_readers(1, 10s));
   ASSERT_TRUE(odometry.wait_for_readers(1, 10s));
 
-  write_goal(goal, 1, 1.0, 0.0, "odom");
-  auto s = bus.wait_for(*status, [](const humanav_msg_NavigationStatus& m) {
-    return m.goal_id == 1 && m.state == humanav_msg_NAV_FAILED;
-  }, 10s);
+  // Until the answer comes: a reader can see the navigator's status writer before that writer
+  // has matched the reader, and a volatile sample written in between is not delivered.
+  std::optional<humanav::dds::Received<humanav_msg_NavigationStatus>> s;
+  for (int attempt = 0; attempt < 5 && !s; ++attempt) {
+    write_goal(goal, 1, 1.0, 0.0, "odom");
+    s = bus.wait_for(*status, [](const humanav_msg_NavigationStatus& m) {
+      return m.goal_id == 1 && m.state == humanav_msg_NAV_FAILED;
+    }, 2s);
+  }
   ASSERT_TRUE(s) << node.output_text();
   EXPECT_NE(std::string(msg::view(s->data->reason)).find("odom"), std::string::npos);
 
@@ -264,17 +269,24 @@ TEST(NavigationContract, FootstepNavigatorLooksAsksAndSteps) {
   };
   tick(0.2);
 
+  // Status also goes out once a second (sim time): odometry between the polls, so that a status
+  // written before the navigator's writer matched this reader comes again.
+  auto wait_status = [&](auto pred) {
+    std::optional<humanav::dds::Received<humanav_msg_NavigationStatus>> got;
+    for (int i = 0; i < 40 && !got; ++i) {
+      tick(0.1);
+      got = bus.wait_for(*status, pred, 200ms);
+    }
+    return got;
+  };
   write_goal(goal, 1, 1.0, 0.0, "map");   // the heightmap's frame is odom
-  auto refused = bus.wait_for(*status, [](const humanav_msg_NavigationStatus& m) {
-    return m.goal_id == 1 && m.state == humanav_msg_NAV_FAILED;
-  }, 10s);
+  auto refused = wait_status([](const humanav_msg_NavigationStatus& m) { return m.goal_id == 1 && m.state == humanav_msg_NAV_FAILED; });
   ASSERT_TRUE(refused) << node.output_text();
   EXPECT_NE(std::string(msg::view(refused->data->reason)).find("'odom'"), std::string::npos);
 
   write_goal(goal, 2, 0.4, 0.0, "odom");
-  ASSERT_TRUE(bus.wait_for(*status, [](const humanav_msg_NavigationStatus& m) {
-    return m.goal_id == 2 && m.state == humanav_msg_NAV_PLANNING;
-  }, 10s)) << node.output_text();
+  ASSERT_TRUE(wait_status([](const humanav_msg_NavigationStatus& m) { return m.goal_id == 2 && m.state == humanav_msg_NAV_PLANNING; }))
+      << node.output_text();
   tick(5.0);   // the views (about 4 s), then no depth_odometry answer within 0.5 s: it goes on
   std::vector<double> yaws;
   for (auto& h : head->take())
