@@ -282,6 +282,18 @@ TEST(FootstepExecutor, AnEmptyPlanThatWasFoundMeansAtTheGoal) {
   EXPECT_EQ(h.executor.status().state, nav::NavState::succeeded);
 }
 
+TEST(FootstepExecutor, PullsASlightlyTooLongCorrectedStepIntoTheLimits) {
+  Harness h;
+  h.handle(h.executor.on_goal(goal_at(0.4)));
+  h.run(6.0);
+  auto plan = straight_plan(6, 0.0805);   // the first step 0.5 mm beyond the controller's 8 cm
+  h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+  ASSERT_EQ(h.commands.size(), 1u);
+  EXPECT_NEAR(h.commands[0].steps[0].displacement.x, 0.08, 1e-12);
+  EXPECT_EQ(h.executor.status().replans, 0u);
+  EXPECT_EQ(h.requests.size(), 1u);
+}
+
 TEST(FootstepExecutor, OptionsAreValidated) {
   nav::FootstepExecutorOptions o;
   EXPECT_EQ(nav::validate(o), "");

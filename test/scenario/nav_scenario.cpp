@@ -137,7 +137,9 @@ Scenario make_scenario(const std::string& kind, uint64_t seed, const fs::path& w
       s.start_x = 1.6, s.goals = {{4.0, 1.0}}, s.sim_timeout_s = 360;
     } else if (kind == "clutter_passage") {
       s.description = "pass the narrow passage (sideways: the arms do not fit)";
-      s.start_x = 4.0, s.goals = {{5.1, 1.0}}, s.sim_timeout_s = 240;
+      // 0.6 m before it: nearer, the passage is inside the depth camera's 0.5 m minimum range
+      // (camera 50 deg down) and never gets into the heightmap.
+      s.start_x = 3.8, s.goals = {{5.1, 1.0}}, s.sim_timeout_s = 300;
     } else if (kind == "clutter_course") {
       s.description = "the whole clutter course: bar, steps up and down, passage";
       s.start_x = 0.4, s.goals = {{5.1, 1.0}}, s.sim_timeout_s = 900;

@@ -388,7 +388,17 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
   if (!map.contains(goal.x, goal.y)) return finish(PlanStatus::goal_invalid, "goal is off the heightmap");
   double start_z = 0;
   if (auto bad = standing_problem(map, start, &start_z)) return finish(PlanStatus::start_invalid, "start in collision: " + *bad);
-  if (auto bad = standing_problem(map, goal)) return finish(PlanStatus::goal_invalid, "goal unusable: " + *bad);
+  // The goal is a region (its position tolerance): it is unusable only if the robot can stand
+  // nowhere in it - a far goal seen through a noisy depth camera often fails at its exact pose.
+  if (auto bad = standing_problem(map, goal)) {
+    bool somewhere = false;
+    const double tol = options_.goal_position_tolerance;
+    for (int i = -2; i <= 2 && !somewhere; ++i)
+      for (int j = -2; j <= 2 && !somewhere; ++j)
+        if (std::hypot(i, j) * tol / 2 <= tol)
+          somewhere = !standing_problem(map, Pose2{goal.x + i * tol / 2, goal.y + j * tol / 2, goal.theta});
+    if (!somewhere) return finish(PlanStatus::goal_invalid, "goal unusable: " + *bad + " (and nowhere within its tolerance)");
+  }
   const double tol = options_.goal_position_tolerance;
   const DijkstraHeuristic dijkstra(map, goal.x, goal.y, tol, heuristic_, options_.dijkstra_cell);
   if (!std::isfinite(dijkstra.distance(start.x, start.y)))

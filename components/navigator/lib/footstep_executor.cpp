@@ -18,6 +18,16 @@ using robot::format_cm;
 /// The step in the controller's outward convention (a right swing foot mirrored).
 Pose2 outward(Foot swing, const Pose2& d) { return swing == Foot::left ? d : Pose2{d.x, -d.y, -d.theta}; }
 
+/// `outward` moved into `range` (planar part), the nearest admissible step.
+Pose2 clamped(const robot::StepRange& r, const Pose2& outward) {
+  Pose2 p = outward;
+  p.x = std::clamp(p.x, r.x_min, r.x_max);
+  p.y = std::clamp(p.y, r.y_min, r.y_max);
+  if (r.mirror_theta && p.theta < 0) p.theta = -std::clamp(-p.theta, r.theta_min, r.theta_max);
+  else p.theta = std::clamp(p.theta, r.theta_min, r.theta_max);
+  return p;
+}
+
 bool is_special(StepAction a) { return a == StepAction::over || a == StepAction::onto || a == StepAction::down; }
 
 }  // namespace
@@ -283,12 +293,16 @@ ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out) {
                                       : s.action == StepAction::onto   ? options_.limits.onto
                                                                        : options_.limits.down;
       if (auto bad = robot::step_range_violation(range, outward(s.foot, f.displacement))) {
-        if (s.action != StepAction::planar || next_ == 0) {
+        // Aim as close as the controller allows; a correction that needs more than
+        // max_limit_clamp beyond the limits means the plan no longer fits the feet.
+        const Pose2 wanted = outward(s.foot, f.displacement), inside = clamped(range, wanted);
+        const bool small = std::hypot(wanted.x - inside.x, wanted.y - inside.y) <= options_.max_limit_clamp &&
+                           std::abs(wanted.theta - inside.theta) <= 2 * options_.max_limit_clamp;
+        if (!small) {
           invalidated_ = "the corrected " + std::string(step_action_name(s.action)) + " is outside the controller's limits: " + *bad;
           return decide(std::move(out));
         }
-        f.displacement = geometry::relative(plan_[i - 1].pose, s.pose);   // the planned step (inside the limits)
-        out.notes.push_back("the corrected step leaves the controller's limits (" + *bad + "): the planned one instead");
+        f.displacement = outward(s.foot, inside);   // the mirror is its own inverse
       }
     }
     cmd.steps.push_back(f);
