@@ -4,10 +4,10 @@
 //      cloud, stamped with its reference stamp (the newer view's). Between samples a consumer
 //      carries the pose forward with odometry (robot::MapPoseTracker). docs/depth_odometry.md.
 #include <humanav/depth_odometry/depth_odometry.hpp>
+#include <humanav/depth_odometry/view_inputs.hpp>
 #include <humanav/depth_odometry/view_params.hpp>
 #include <humanav/msg/cloud.hpp>
 #include <humanav/msg/eigen.hpp>
-#include <humanav/msg/joints.hpp>
 #include <humanav/msg/pcl.hpp>
 #include <humanav/runtime/calibration_listener.hpp>
 #include <humanav/runtime/component.hpp>
@@ -49,18 +49,12 @@ struct DepthOdometryNode {
   explicit DepthOdometryNode(Component& c)
       : component(c),
         nominal(humanav::robot::RobotModel::nao()),
-        names(nominal.variable_names()),
         estimator(nominal, checked(read_options(c.params()))),
         calibration(c, nominal, [this](const humanav::robot::CalibratedRobot& r, const msg::CalibrationSummary&) { estimator.set_robot(r); }),
+        inputs(c, nominal, estimator, [this](const humanav_msg_Odometry& m) { stance_foot = m.stance_foot; }),
         cloud(c.participant(), topics::rgbd_points),
-        odometry(c.participant(), topics::odometry, dds::reader_qos(msg::QosProfile::sensor, 64)),
-        joints(c.participant(), topics::joints_state, dds::reader_qos(msg::QosProfile::sensor, 64)),
-        walk_status(c.participant(), topics::control_walk_status),
         pose_out(c.participant(), topics::depth_odometry_pose) {
     auto& loop = c.loop();
-    loop.on_data(odometry, [this](const humanav_msg_Odometry& m, const dds_sample_info_t&) { on_odometry(m); });
-    loop.on_data(joints, [this](const humanav_msg_JointState& m, const dds_sample_info_t&) { on_joints(m); });
-    loop.on_data(walk_status, [this](const humanav_msg_WalkStatus& m, const dds_sample_info_t&) { on_walk_status(m); });
     loop.on_data(cloud, [this](const humanav_msg_PointCloud& m, const dds_sample_info_t&) { on_cloud(m); });
     const auto& v = estimator.options().views;
     c.log().info("combining views at head yaw +-{:.1f} deg after {:.1f} s standing; GICP voxel {} m, ground removal {}",
@@ -71,26 +65,6 @@ struct DepthOdometryNode {
   static dodo::DepthOdometryOptions checked(dodo::DepthOdometryOptions o) {
     if (auto why = dodo::validate(o); !why.empty()) throw humanav::runtime::ParamError("depth_odometry", why);
     return o;
-  }
-
-  void on_odometry(const humanav_msg_Odometry& m) {
-    if (!msg::is_valid(m.pose) || !msg::is_valid(m.stance_foot_pose))
-      return component.reject(topics::odometry.name, "pose is not finite or its quaternion not unit");
-    if (auto why = estimator.add_odometry(m.header.stamp_ns, msg::to_pose3(m.pose), msg::to_pose3(m.stance_foot_pose)); !why.empty())
-      return component.reject(topics::odometry.name, why);
-    stance_foot = m.stance_foot;
-    component.count_in();
-  }
-
-  void on_joints(const humanav_msg_JointState& m) {
-    if (auto why = msg::read_joint_positions(m, names, q); !why.empty()) return component.reject(topics::joints_state.name, why);
-    if (auto why = estimator.add_joints(m.header.stamp_ns, q); !why.empty()) return component.reject(topics::joints_state.name, why);
-    component.count_in();
-  }
-
-  void on_walk_status(const humanav_msg_WalkStatus& m) {
-    estimator.add_walk_status(m.header.stamp_ns, m.state == humanav_msg_WALK_WALKING);
-    component.count_in();
   }
 
   void on_cloud(const humanav_msg_PointCloud& m) {
@@ -136,17 +110,13 @@ struct DepthOdometryNode {
 
   Component& component;
   humanav::robot::RobotModel nominal;
-  std::vector<std::string> names;
-  Eigen::VectorXd q;
   dodo::DepthOdometry estimator;
   humanav::runtime::CalibrationListener calibration;
+  dodo::ViewInputs<dodo::DepthOdometry> inputs;
   std::string last_not_used;
   uint32_t seq = 0;
   humanav_msg_Foot stance_foot = humanav_msg_FOOT_RIGHT;
   dds::Reader<humanav_msg_PointCloud> cloud;
-  dds::Reader<humanav_msg_Odometry> odometry;
-  dds::Reader<humanav_msg_JointState> joints;
-  dds::Reader<humanav_msg_WalkStatus> walk_status;
   dds::Writer<humanav_msg_Odometry> pose_out;
 };
 

@@ -157,22 +157,18 @@ struct FootstepNode {
     if (!msg::is_valid(m.pose) || !msg::is_valid(m.stance_foot_pose))
       return component.reject(topics::odometry.name, "pose is not finite or its quaternion not unit");
     if (!poses.add_odometry(m.header.stamp_ns, msg::to_pose3(m.pose))) return;   // out of order: the newer one counts
-    stance_foot = m.stance_foot == humanav_msg_FOOT_LEFT ? fsp::Foot::left : fsp::Foot::right;
-    stance_sole = msg::to_pose3(m.stance_foot_pose);
+    feet.add_odometry(m.stance_foot == humanav_msg_FOOT_LEFT ? fsp::Foot::left : fsp::Foot::right, msg::to_pose3(m.stance_foot_pose));
     update_start();
   }
 
   /// The robot's centre for planning: beside the corrected stance sole (thesis 5.3.1: plans start
   /// from the stance foot; the executor squares the other foot up beside it before it asks).
   void update_start() {
-    const auto newest = poses.newest_odometry_stamp();
-    if (!newest || !stance_sole) return;
-    const auto correction = poses.correction_at(*newest);
-    if (!correction) return;
-    const Pose2 sole = humanav::geometry::to_pose2(*correction * *stance_sole);
+    const auto sole = feet.sole_in_map(feet.stance(), poses);
+    if (!sole) return;
     fsp::FootState standing;
-    standing.sole = sole;
-    standing.stance = stance_foot;
+    standing.sole = humanav::geometry::to_pose2(*sole);
+    standing.stance = feet.stance();
     pose = fsp::FootstepPlanner::centre_of(standing);
   }
 
@@ -243,8 +239,7 @@ struct FootstepNode {
   std::unique_ptr<dds::Reader<humanav_msg_Odometry>> corrected, odometry;
   dds::Writer<humanav_msg_FootstepPlan> plan_out;
   humanav::robot::MapPoseTracker poses;
-  std::optional<humanav::geometry::Pose3> stance_sole;
-  fsp::Foot stance_foot = fsp::Foot::right;
+  humanav::robot::FeetTracker feet;
 };
 
 }  // namespace

@@ -3,12 +3,12 @@
 // In:  rgbd/points, joints/state, odometry, control/walk_status, depth_odometry/pose, robot/calibration.
 // Out: map/heightmap (latched, frame "odom"), after every integrated combined cloud.
 // Parameters and design: docs/depth_odometry.md.
+#include <humanav/depth_odometry/view_inputs.hpp>
 #include <humanav/depth_odometry/view_params.hpp>
 #include <humanav/heightmap/heightmap_builder.hpp>
 #include <humanav/msg/cloud.hpp>
 #include <humanav/msg/eigen.hpp>
 #include <humanav/msg/heightmap.hpp>
-#include <humanav/msg/joints.hpp>
 #include <humanav/msg/pcl.hpp>
 #include <humanav/runtime/calibration_listener.hpp>
 #include <humanav/runtime/component.hpp>
@@ -46,43 +46,20 @@ struct HeightmapNode {
   explicit HeightmapNode(Component& c)
       : component(c),
         nominal(humanav::robot::RobotModel::nao()),
-        names(nominal.variable_names()),
         options(read_options(c.params())),
         builder(nominal, options),
         calibration(c, nominal, [this](const humanav::robot::CalibratedRobot& r, const msg::CalibrationSummary&) { builder.set_robot(r); }),
+        // a cloud that waited long enough for its estimate goes in with the next odometry
+        inputs(c, nominal, builder, [this](const humanav_msg_Odometry&) { integrate(); }),
         cloud(c.participant(), topics::rgbd_points),
-        odometry(c.participant(), topics::odometry, dds::reader_qos(msg::QosProfile::sensor, 64)),
-        joints(c.participant(), topics::joints_state, dds::reader_qos(msg::QosProfile::sensor, 64)),
-        walk_status(c.participant(), topics::control_walk_status),
         estimates(c.participant(), topics::depth_odometry_pose),
         map_out(c.participant(), topics::map_heightmap) {
     auto& loop = c.loop();
-    loop.on_data(odometry, [this](const humanav_msg_Odometry& m, const dds_sample_info_t&) { on_odometry(m); });
-    loop.on_data(joints, [this](const humanav_msg_JointState& m, const dds_sample_info_t&) { on_joints(m); });
-    loop.on_data(walk_status, [this](const humanav_msg_WalkStatus& m, const dds_sample_info_t&) {
-      builder.add_walk_status(m.header.stamp_ns, m.state == humanav_msg_WALK_WALKING);
-      component.count_in();
-    });
     loop.on_data(estimates, [this](const humanav_msg_Odometry& m, const dds_sample_info_t&) { on_estimate(m); });
     loop.on_data(cloud, [this](const humanav_msg_PointCloud& m, const dds_sample_info_t&) { on_cloud(m); });
     const auto& f = builder.filter().options();
     c.log().info("heightmap at {} m within [{}, {}] x [{}, {}] m; clouds placed by {}", f.resolution, f.limit[0], f.limit[2],
                  f.limit[1], f.limit[3], options.use_estimates ? "depth_odometry/pose" : "odometry");
-  }
-
-  void on_odometry(const humanav_msg_Odometry& m) {
-    if (!msg::is_valid(m.pose) || !msg::is_valid(m.stance_foot_pose))
-      return component.reject(topics::odometry.name, "pose is not finite or its quaternion not unit");
-    if (auto why = builder.add_odometry(m.header.stamp_ns, msg::to_pose3(m.pose), msg::to_pose3(m.stance_foot_pose)); !why.empty())
-      return component.reject(topics::odometry.name, why);
-    component.count_in();
-    integrate();   // a cloud that waited long enough for its estimate goes in now
-  }
-
-  void on_joints(const humanav_msg_JointState& m) {
-    if (auto why = msg::read_joint_positions(m, names, q); !why.empty()) return component.reject(topics::joints_state.name, why);
-    if (auto why = builder.add_joints(m.header.stamp_ns, q); !why.empty()) return component.reject(topics::joints_state.name, why);
-    component.count_in();
   }
 
   void on_estimate(const humanav_msg_Odometry& m) {
@@ -128,17 +105,13 @@ struct HeightmapNode {
 
   Component& component;
   humanav::robot::RobotModel nominal;
-  std::vector<std::string> names;
-  Eigen::VectorXd q;
   hm::HeightmapOptions options;
   hm::HeightmapBuilder builder;
   humanav::runtime::CalibrationListener calibration;
+  humanav::depth_odometry::ViewInputs<hm::HeightmapBuilder> inputs;
   uint32_t seq = 0;
   msg::Owned<humanav_msg_Heightmap> map;
   dds::Reader<humanav_msg_PointCloud> cloud;
-  dds::Reader<humanav_msg_Odometry> odometry;
-  dds::Reader<humanav_msg_JointState> joints;
-  dds::Reader<humanav_msg_WalkStatus> walk_status;
   dds::Reader<humanav_msg_Odometry> estimates;
   dds::Writer<humanav_msg_Heightmap> map_out;
 };

@@ -374,12 +374,12 @@ struct FootstepNavigatorNode {
   /// Both soles in the plan frame: odometry's soles, corrected as depth_odometry corrected the torso.
   void update_feet() {
     if (!feet.complete()) return;
-    const auto newest = poses.newest_odometry_stamp();
-    const auto correction = newest ? poses.correction_at(*newest) : std::nullopt;
-    const humanav::geometry::Pose3 c = correction ? *correction : humanav::geometry::Pose3::Identity();
+    using humanav::robot::Foot;
+    // Before depth_odometry's first pose the odom frame is the corrected one (it anchors there).
+    auto corrected = [&](Foot foot) { return humanav::geometry::to_pose2(feet.sole_in_map(foot, poses).value_or(*feet.sole_in_odom(foot))); };
     nav::Feet f;
-    f.left = humanav::geometry::to_pose2(c * *feet.sole_in_odom(humanav::robot::Foot::left));
-    f.right = humanav::geometry::to_pose2(c * *feet.sole_in_odom(humanav::robot::Foot::right));
+    f.left = corrected(Foot::left);
+    f.right = corrected(Foot::right);
     f.stance = feet.stance();
     executor.on_feet(f);
   }

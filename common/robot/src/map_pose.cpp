@@ -45,6 +45,15 @@ void FeetTracker::add_odometry(Foot stance, const geometry::Pose3& stance_sole_i
   soles_[stance == Foot::left ? 0 : 1] = stance_sole_in_odom;
 }
 
+std::optional<geometry::Pose3> FeetTracker::sole_in_map(Foot f, const MapPoseTracker& poses) const {
+  const auto& sole = sole_in_odom(f);
+  const auto newest = poses.newest_odometry_stamp();
+  if (!sole || !newest) return std::nullopt;
+  const auto correction = poses.correction_at(*newest);
+  if (!correction) return std::nullopt;
+  return *correction * *sole;
+}
+
 void FeetTracker::assume_together(double separation) {
   const auto& stance = soles_[stance_ == Foot::left ? 0 : 1];
   if (!stance) return;

@@ -11,7 +11,6 @@ namespace {
 
 constexpr double kDeg = 180 / M_PI;
 
-int64_t ns(double seconds) { return static_cast<int64_t>(std::llround(seconds * 1e9)); }
 
 using robot::format_cm;
 

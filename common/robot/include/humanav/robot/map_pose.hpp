@@ -56,6 +56,9 @@ class FeetTracker {
   Foot stance() const { return stance_; }
   /// A sole in the odom frame (nullopt: not seen yet).
   const std::optional<geometry::Pose3>& sole_in_odom(Foot f) const { return soles_[f == Foot::left ? 0 : 1]; }
+  /// A sole in the map frame: corrected as `poses` corrects the torso at its newest odometry
+  /// stamp; nullopt before the sole was seen or before the first correction.
+  std::optional<geometry::Pose3> sole_in_map(Foot f, const MapPoseTracker& poses) const;
   /// Both soles standing side by side (standing still at start): the other one mirrored beside
   /// the stance sole at `separation` (m between the sole frames).
   void assume_together(double separation);
