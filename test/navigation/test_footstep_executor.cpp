@@ -294,6 +294,18 @@ TEST(FootstepExecutor, PullsASlightlyTooLongCorrectedStepIntoTheLimits) {
   EXPECT_EQ(h.requests.size(), 1u);
 }
 
+TEST(FootstepExecutor, AMidPlanPlanarStepFarBeyondTheLimitsIsClampedNotReplanned) {
+  Harness h;
+  h.robot.slip = {-0.012, 0.0, 0.0};   // 2 x 1.2 cm short: the next chunk's first step would be 10.4 cm
+  h.handle(h.executor.on_goal(goal_at(0.4)));
+  h.run(6.0);
+  h.handle(h.executor.on_plan(h.requests.at(0).id, straight_plan(6)));
+  h.run(6.0);
+  ASSERT_GE(h.commands.size(), 2u);
+  EXPECT_NEAR(h.commands[1].steps[0].displacement.x, 0.08, 1e-12);
+  EXPECT_EQ(h.executor.status().replans, 0u);
+}
+
 TEST(FootstepExecutor, OptionsAreValidated) {
   nav::FootstepExecutorOptions o;
   EXPECT_EQ(nav::validate(o), "");

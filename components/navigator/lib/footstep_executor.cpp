@@ -292,12 +292,13 @@ ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out) {
                                       : s.action == StepAction::onto   ? options_.limits.onto
                                                                        : options_.limits.down;
       if (auto bad = robot::step_range_violation(range, outward(s.foot, f.displacement))) {
-        // Aim as close as the controller allows; a correction that needs more than
-        // max_limit_clamp beyond the limits means the plan no longer fits the feet.
+        // Aim as close as the controller allows. A planar step mid-plan always can; a special
+        // action (or the plan's first step) needing more than max_limit_clamp beyond the limits
+        // no longer fits the feet.
         const Pose2 wanted = outward(s.foot, f.displacement), inside = clamped(range, wanted);
         const bool small = std::hypot(wanted.x - inside.x, wanted.y - inside.y) <= options_.max_limit_clamp &&
                            std::abs(wanted.theta - inside.theta) <= 2 * options_.max_limit_clamp;
-        if (!small) {
+        if (!small && (s.action != StepAction::planar || next_ == 0)) {
           invalidated_ = "the corrected " + std::string(step_action_name(s.action)) + " is outside the controller's limits: " + *bad;
           return decide(std::move(out));
         }

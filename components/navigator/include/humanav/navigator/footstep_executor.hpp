@@ -68,7 +68,7 @@ struct FootstepExecutorOptions {
   double max_deviation_yaw = 8.0 * M_PI / 180;
   double max_special_deviation = 0.012;          // ... and before a T-step with its special action
   double max_special_deviation_yaw = 4.0 * M_PI / 180;
-  double max_limit_clamp = 0.01;                 // m (and 2x as rad) a corrected step may be pulled into the controller's limits
+  double max_limit_clamp = 0.01;                 // m (and 2x as rad) a corrected special step / first step may be pulled into the limits
   double separation = 0.095;                     // m between standing soles (nao.md)
   double together_tolerance = 0.015;             // m: feet this close to side by side need no squaring up
   double together_yaw_tolerance = 5.0 * M_PI / 180;
