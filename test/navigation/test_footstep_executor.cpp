@@ -1,5 +1,5 @@
 // FootstepExecutor (thesis 5.5) against a scripted robot: views before planning, chunks of two
-// steps, slip correction of each chunk's first step, replanning on invalidation and deviation,
+// steps (a T-step alone, a special action after a stop), slip correction of each chunk's first step, replanning on invalidation and deviation,
 // squaring up, the views turned toward unknown terrain, failures with reasons.
 #include <humanav/navigator/footstep_executor.hpp>
 
@@ -188,19 +188,104 @@ TEST(FootstepExecutor, ReplansWhenTheStanceSoleIsTooFarFromThePlan) {
   EXPECT_GE(h.executor.status().replans, 1u);
 }
 
-TEST(FootstepExecutor, KeepsATStepWithItsSpecialActionInOneChunk) {
+TEST(FootstepExecutor, StopsAfterATStepAndAimsTheStepOverFromTheMeasuredTStance) {
   Harness h;
   h.handle(h.executor.on_goal(goal_at(0.5)));
   h.run(6.0);
   std::vector<nav::PlanStep> plan(3);
   plan[0] = {Foot::left, {0.05, 0.06, M_PI / 2}, 0, nav::StepAction::t_step, 0};
-  plan[1] = {Foot::right, {0.45, -0.0475, 0}, 0, nav::StepAction::over, 0};
-  plan[2] = {Foot::left, {0.45, 0.0475, 0}, 0, nav::StepAction::over, 0};
+  plan[1] = {Foot::right, {0.27, -0.0475, 0}, 0, nav::StepAction::over, 0};
+  plan[2] = {Foot::left, {0.27, 0.0475, 0}, 0, nav::StepAction::over, 0};
+  h.robot.slip = {0.004, 0.008, 0.04};   // the T-step lands 9 mm and 2.3 deg off its plan
   h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+  h.run(0.01);                            // the robot executes the T-step
   ASSERT_EQ(h.commands.size(), 1u);
-  ASSERT_EQ(h.commands[0].steps.size(), 3u);
+  ASSERT_EQ(h.commands[0].steps.size(), 1u);   // the T-step alone, then a stop with views
   EXPECT_EQ(h.commands[0].steps[0].action, nav::StepAction::t_step);
-  EXPECT_EQ(h.commands[0].steps[2].action, nav::StepAction::over);
+  const size_t heads_before = h.heads.size();
+  h.robot.slip = {0, 0, 0};
+  h.run(6.0);
+  ASSERT_GE(h.commands.size(), 2u);
+  EXPECT_GE(h.heads.size(), heads_before + 2);   // looked before the step-over
+  ASSERT_EQ(h.commands[1].steps.size(), 2u);     // lead and trail together
+  EXPECT_EQ(h.commands[1].steps[0].action, nav::StepAction::over);
+  EXPECT_EQ(h.commands[1].steps[1].action, nav::StepAction::over);
+  // Aimed from where the T-step really landed: the lead lands where the plan put it.
+  const Pose2 lead = h.robot.feet.sole(Foot::right);
+  EXPECT_NEAR(lead.x, 0.27, 1e-9);
+  EXPECT_NEAR(lead.y, -0.0475, 1e-9);
+  EXPECT_NEAR(lead.theta, 0.0, 1e-9);
+  EXPECT_EQ(h.executor.status().replans, 0u);
+}
+
+TEST(FootstepExecutor, FromATStanceFarOffItsPlanTheStepOverFollowsThePlanRelativeToTheT) {
+  Harness h;
+  h.handle(h.executor.on_goal(goal_at(0.5)));
+  h.run(6.0);
+  std::vector<nav::PlanStep> plan(3);
+  plan[0] = {Foot::left, {0.05, 0.06, M_PI / 2}, 0, nav::StepAction::t_step, 0};
+  plan[1] = {Foot::right, {0.27, -0.0475, 0}, 0, nav::StepAction::over, 0};
+  plan[2] = {Foot::left, {0.27, 0.0475, 0}, 0, nav::StepAction::over, 0};
+  h.robot.slip = {-0.03, 0.0, 0.0};   // the T stance measured 3 cm short: the lead would need 25 cm
+  h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+  h.run(0.01);                         // the robot executes the T-step
+  h.robot.slip = {0, 0, 0};
+  h.run(6.0);
+  ASSERT_GE(h.commands.size(), 2u);
+  ASSERT_EQ(h.commands[1].steps.size(), 2u);
+  EXPECT_EQ(h.commands[1].steps[0].action, nav::StepAction::over);
+  const Pose2 planned = humanav::geometry::relative(plan[0].pose, plan[1].pose);
+  EXPECT_NEAR(h.commands[1].steps[0].displacement.x, planned.x, 1e-9);
+  EXPECT_NEAR(h.commands[1].steps[0].displacement.y, planned.y, 1e-9);
+  EXPECT_EQ(h.executor.status().replans, 0u);   // nothing to replan from in the T posture
+  bool said = false;
+  for (const auto& n : h.notes) said |= n.find("planned relative step") != std::string::npos;
+  EXPECT_TRUE(said);
+
+}
+
+TEST(FootstepExecutor, AnInvalidationInTheTPostureIsActedOnAfterTheSpecialAction) {
+  Harness h;
+  h.handle(h.executor.on_goal(goal_at(0.5)));
+  h.run(6.0);
+  std::vector<nav::PlanStep> plan(4);
+  plan[0] = {Foot::left, {0.05, 0.06, M_PI / 2}, 0, nav::StepAction::t_step, 0};
+  plan[1] = {Foot::right, {0.27, -0.0475, 0}, 0, nav::StepAction::over, 0};
+  plan[2] = {Foot::left, {0.27, 0.0475, 0}, 0, nav::StepAction::over, 0};
+  plan[3] = {Foot::right, {0.35, -0.0475, 0}, 0, nav::StepAction::planar, 0};
+  const uint32_t first = h.requests.at(0).id;
+  h.handle(h.executor.on_plan(first, plan));
+  h.run(0.01);                                      // the T-step
+  h.handle(h.executor.on_plan(first, {}, "", false));   // the planner: a map update invalidates the plan
+  h.run(12.0);
+  ASSERT_GE(h.commands.size(), 2u);
+  ASSERT_EQ(h.commands[1].steps.size(), 2u);        // out of the T posture over the bar first
+  EXPECT_EQ(h.commands[1].steps[0].action, nav::StepAction::over);
+  ASSERT_EQ(h.requests.size(), 2u) << "then it plans again";
+  EXPECT_EQ(h.executor.status().replans, 1u);
+}
+
+TEST(FootstepExecutor, NeverChainsTwoSpecialActionsInOneChunk) {
+  Harness h;
+  h.handle(h.executor.on_goal(goal_at(0.5)));
+  h.run(6.0);
+  std::vector<nav::PlanStep> plan(6);
+  plan[0] = {Foot::left, {0.08, 0.0475, 0}, 0, nav::StepAction::planar, 0};
+  plan[1] = {Foot::right, {0.20, -0.0475, 0}, 0.05, nav::StepAction::onto, 0.05};
+  plan[2] = {Foot::left, {0.20, 0.0475, 0}, 0.05, nav::StepAction::onto, 0.05};
+  plan[3] = {Foot::right, {0.32, -0.0475, 0}, 0.10, nav::StepAction::onto, 0.05};
+  plan[4] = {Foot::left, {0.32, 0.0475, 0}, 0.10, nav::StepAction::onto, 0.05};
+  plan[5] = {Foot::right, {0.40, -0.0475, 0}, 0.10, nav::StepAction::planar, 0};
+  h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+  h.run(30.0);
+  ASSERT_GE(h.commands.size(), 4u);
+  EXPECT_EQ(h.commands[0].steps.size(), 1u);   // the planar step stops before the special action
+  for (size_t c = 1; c <= 2; ++c) {
+    ASSERT_EQ(h.commands[c].steps.size(), 2u);
+    EXPECT_EQ(h.commands[c].steps[0].action, nav::StepAction::onto);
+    EXPECT_EQ(h.commands[c].steps[1].action, nav::StepAction::onto);
+  }
+  EXPECT_EQ(h.commands[3].steps[0].action, nav::StepAction::planar);
 }
 
 TEST(FootstepExecutor, TurnsTheViewsTowardUnknownTerrainAlongThePlan) {

@@ -10,6 +10,7 @@ using geometry::Pose2;
 namespace {
 
 constexpr double kDeg = 180 / M_PI;
+constexpr size_t kStepsPerSpecialAction = 2;   // lead and trail (thesis 5.4)
 
 
 using robot::format_cm;
@@ -193,6 +194,10 @@ bool FootstepExecutor::feet_together() const {
 /// Why the rest of the plan cannot be executed from where the feet are (nullopt: it can).
 std::optional<std::string> FootstepExecutor::why_replan() const {
   if (!have_plan_) return std::string("no plan yet");
+  // From the T posture only the special action can follow (5.4), and a new plan starts from feet
+  // side by side: the special action goes on (send_chunk re-aims its lead), and an invalidation
+  // of the plan is acted on after it.
+  if (next_ > 0 && plan_[next_ - 1].action == StepAction::t_step) return std::nullopt;
   if (!invalidated_.empty()) return invalidated_;
   if (next_ == 0) return std::nullopt;   // the plan starts from the feet as they stood when it was asked for
   const PlanStep& next = plan_[next_];
@@ -203,6 +208,8 @@ std::optional<std::string> FootstepExecutor::why_replan() const {
   const Pose2 actual = feet_->sole(last.foot);
   const double off = std::hypot(actual.x - last.pose.x, actual.y - last.pose.y);
   const double yaw = std::abs(geometry::normalize_angle(actual.theta - last.pose.theta));
+  // Before a T-step, or a special action straight from a planar stance, the stance must be where
+  // the plan put it: the special motion's swept volume was checked from there (5.3.3).
   const bool special = next.action == StepAction::t_step || is_special(next.action);
   const double max_off = special ? options_.max_special_deviation : options_.max_deviation;
   const double max_yaw = special ? options_.max_special_deviation_yaw : options_.max_deviation_yaw;
@@ -267,17 +274,19 @@ ExecutorOutput FootstepExecutor::square_up(ExecutorOutput out) {
 }
 
 ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out) {
-  // A chunk: up to steps_per_stop planar steps, or a T-step with its special action (lead + trail).
-  size_t end = next_;
-  if (plan_[next_].action == StepAction::t_step) {
-    end = next_ + 1;
-    while (end < plan_.size() && is_special(plan_[end].action)) ++end;
-  } else {
+  // A chunk: up to steps_per_stop planar steps, a T-step alone, or one special action (lead +
+  // trail). A special action always starts a chunk, i.e. follows a stop with views: its lead is
+  // aimed from the stance sole as depth_odometry has just measured it against the map, because
+  // the bar or step leaves about a centimetre either side and a T-step lands a centimetre and a
+  // few degrees off its plan (slip, which FK odometry cannot see).
+  size_t end = next_ + 1;
+  if (is_special(plan_[next_].action)) {
+    while (end < plan_.size() && end - next_ < kStepsPerSpecialAction && is_special(plan_[end].action)) ++end;
+  } else if (plan_[next_].action == StepAction::planar) {
     while (end < plan_.size() && end - next_ < static_cast<size_t>(options_.steps_per_stop) &&
-           (plan_[end].action == StepAction::planar || is_special(plan_[end].action)))
+           plan_[end].action == StepAction::planar)
       ++end;
   }
-  if (end == next_) end = next_ + 1;
   FootstepCommandOut cmd;
   for (size_t i = next_; i < end; ++i) {
     const PlanStep& s = plan_[i];
@@ -298,6 +307,16 @@ ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out) {
         const Pose2 wanted = outward(s.foot, f.displacement), inside = clamped(range, wanted);
         const bool small = std::hypot(wanted.x - inside.x, wanted.y - inside.y) <= options_.max_limit_clamp &&
                            std::abs(wanted.theta - inside.theta) <= 2 * options_.max_limit_clamp;
+        const bool from_t_posture = next_ > 0 && plan_[next_ - 1].action == StepAction::t_step;
+        if (!small && from_t_posture) {
+          // The measured T stance is too far off to re-aim from (more likely a jump of the
+          // measurement than of the foot): the special action as planned relative to the T.
+          f.displacement = geometry::relative(plan_[next_ - 1].pose, s.pose);
+          out.notes.push_back("the measured T stance is off its plan beyond the " + std::string(step_action_name(s.action)) +
+                              "'s limits (" + *bad + "): the planned relative step instead");
+          cmd.steps.push_back(f);
+          continue;
+        }
         if (!small && (s.action != StepAction::planar || next_ == 0)) {
           invalidated_ = "the corrected " + std::string(step_action_name(s.action)) + " is outside the controller's limits: " + *bad;
           return decide(std::move(out));

@@ -66,7 +66,7 @@ struct FootstepExecutorOptions {
   double walk_timeout_s = 40.0;                  // for a chunk
   double max_deviation = 0.03;                   // m, stance sole vs plan before planar steps ...
   double max_deviation_yaw = 8.0 * M_PI / 180;
-  double max_special_deviation = 0.012;          // ... and before a T-step with its special action
+  double max_special_deviation = 0.012;          // ... and before a T-step or a special action from a planar stance
   double max_special_deviation_yaw = 4.0 * M_PI / 180;
   double max_limit_clamp = 0.01;                 // m (and 2x as rad) a corrected special step / first step may be pulled into the limits
   double separation = 0.095;                     // m between standing soles (nao.md)
