@@ -12,6 +12,7 @@
 //      and reports it in the component's health; the planner stays available.
 #include <humanav/footstep_planner/ihm_generator.hpp>
 #include <humanav/footstep_planner/planner.hpp>
+#include <humanav/footstep_planner/start_pose.hpp>
 #include <humanav/msg/eigen.hpp>
 #include <humanav/msg/heightmap.hpp>
 #include <humanav/msg/plan.hpp>
@@ -39,6 +40,8 @@ fsp::PlannerOptions read_options(humanav::runtime::Params& p) {
   const auto h = p.get_choice("heuristic", "dijkstra", {"dijkstra", "euclid"}, "thesis 5.3.4");
   o.heuristic = h == "euclid" ? fsp::HeuristicKind::euclidean : fsp::HeuristicKind::dijkstra;
   o.flatness = p.get_in_range("flatness", o.flatness, 0.001, 0.05, "m of relief a footprint may have");
+  o.footprint_grow = p.get_in_range("footprint_margin", o.footprint_grow, 0.0, 0.03,
+                                    "m around each sole that must be as flat as under it: the clearance a landing keeps from a bar or riser");
   return o;
 }
 
@@ -60,6 +63,8 @@ struct FootstepNode {
                                           "which pose estimate the plans start from")),
         options(read_options(c.params())),
         ihm_cache(c.params().get("ihm_cache", fsp::default_ihm_cache_path(), "IHM cache file (empty: none)")),
+        max_start_shift(c.params().get_in_range("max_start_shift", 0.03, 0.0, 0.1,
+                                                "m a refused stance may move to where the map lets the robot stand (the pose error)")),
         median_radius(c.params().get_in_range("median_radius", 2, 0, 5,
                                               "cells: the heightmap is median-filtered over (2r+1)^2 before planning (0: off)")),
         replan_when_invalid(c.params().get_choice("on_invalid_plan", "replan", {"replan", "report"},
@@ -181,7 +186,16 @@ struct FootstepNode {
     if (x0 < terrain->origin_x || y0 < terrain->origin_y || x1 > terrain->origin_x + terrain->width * terrain->resolution ||
         y1 > terrain->origin_y + terrain->height * terrain->resolution)
       terrain = fsp::TerrainMap::from(humanav::grid::covering(*terrain, x0, y0, x1, y1));
-    plan = planner->plan(*terrain, *pose, *goal);
+    Pose2 start = *pose;
+    if (const auto refused = planner->standing_problem(*terrain, start)) {
+      const auto shifted = fsp::nearest_standable_start(*planner, *terrain, start, max_start_shift);
+      if (shifted) {
+        component.log().info("goal {}: the map refuses the stance ({}); planning from {:.1f} cm beside it", goal_id,
+                             *refused, 100 * shifted->distance);
+        start = shifted->centre;
+      }
+    }
+    plan = planner->plan(*terrain, start, *goal);
     if (!plan->ok()) return publish_failure(goal_id, std::string(fsp::status_name(plan->status)) + ": " + plan->reason);
     component.log().info("goal {} ({}): {} footsteps, {:.1f} s of walking, eps {:.2f}, first after {:.3f} s, {} states",
                          goal_id, trigger, plan->steps().size(), plan->cost, plan->epsilon, plan->first_solution_s,
@@ -223,6 +237,7 @@ struct FootstepNode {
   std::string pose_source;
   fsp::PlannerOptions options;
   std::string ihm_cache;
+  double max_start_shift = 0.03;
   int median_radius = 2;
   bool replan_when_invalid = true;
   fsp::IhmSet ihms;

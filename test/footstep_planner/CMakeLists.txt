@@ -2,3 +2,5 @@
 # The IHMs are animated once (~20 s) and cached (bench-results/cache/ihm_v2.bin).
 humanav_test(test_footstep_planner SOURCES test_footstep_planner.cpp
   DEPS humanav_footstep_ihm LABELS unit TIMEOUT 240)
+humanav_test(test_footstep_start_pose SOURCES test_start_pose.cpp
+  DEPS humanav_footstep_ihm LABELS unit TIMEOUT 120)

@@ -1,0 +1,25 @@
+#pragma once
+// Where a plan starts when the map refuses the robot's own stance. The robot does stand there, so
+// a start the footprint checks reject (a sole over a bar's edge, 5.3.2) means that the heightmap
+// and the pose estimate disagree by their errors (a few cm after GICP drift correction, 5.1).
+// Planning from the nearest stance the map accepts is then the best guess; the executor aims the
+// first step from the measured sole anyway.
+
+#include <humanav/footstep_planner/planner.hpp>
+
+#include <optional>
+
+namespace humanav::footstep_planner {
+
+struct StartShift {
+  Pose2 centre;          // where the plan starts (robot centre, same heading)
+  double distance = 0;   // m from the estimated centre
+};
+
+/// The nearest centre within `max_shift` of `centre` (same heading, on a `step` grid) where the
+/// robot can stand on `map` (FootstepPlanner::standing_problem); `centre` itself when it can;
+/// nullopt when nowhere within max_shift.
+std::optional<StartShift> nearest_standable_start(const FootstepPlanner& planner, const TerrainMap& map,
+                                                  const Pose2& centre, double max_shift, double step = 0.005);
+
+}  // namespace humanav::footstep_planner

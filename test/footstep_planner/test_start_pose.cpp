@@ -1,0 +1,60 @@
+// nearest_standable_start: a stance the map refuses (the pose estimate and the heightmap disagree
+// by a centimetre at a bar) starts the plan from the nearest stance the map accepts.
+#include <humanav/footstep_planner/ihm_generator.hpp>
+#include <humanav/footstep_planner/start_pose.hpp>
+
+#include <gtest/gtest.h>
+
+using namespace humanav::footstep_planner;
+using humanav::geometry::Pose2;
+
+namespace {
+
+const IhmSet& ihms() {
+  static const IhmSet set = load_or_generate_ihms(default_ihm_cache_path());
+  return set;
+}
+
+TerrainMap bar_map() {
+  TerrainMap m = TerrainMap::flat(1.0, 1.0, 0.004);
+  m.fill_box(0.60, 0.0, 0.64, 1.0, 0.06);   // a 6 cm bar, 4 cm deep, at x 0.60 .. 0.64
+  return m;
+}
+
+/// The centre whose toes reach `overlap` m into the bar (the sole's front edge from the limits).
+Pose2 toes_into_bar(const FootstepPlanner& planner, double overlap) {
+  const EngineLimits limits;
+  const double front = limits.foot_center_x + 0.5 * limits.foot_length;
+  return {0.60 - planner.options().footprint_grow - front + overlap, 0.5, 0.0};
+}
+
+}  // namespace
+
+TEST(StartPose, AStanceTheMapAcceptsStaysWhereItIs) {
+  const FootstepPlanner planner(ActionSet::nao(), ihms());
+  const auto s = nearest_standable_start(planner, bar_map(), {0.3, 0.5, 0.0}, 0.03);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->distance, 0.0);
+  EXPECT_EQ(s->centre.x, 0.3);
+}
+
+TEST(StartPose, ToesOverTheBarEdgeMoveBackJustClearOfIt) {
+  const FootstepPlanner planner(ActionSet::nao(), ihms());
+  const TerrainMap map = bar_map();
+  const Pose2 estimated = toes_into_bar(planner, 0.01);
+  ASSERT_TRUE(planner.standing_problem(map, estimated)) << "the test needs a refused stance";
+  const auto s = nearest_standable_start(planner, map, estimated, 0.03);
+  ASSERT_TRUE(s);
+  EXPECT_FALSE(planner.standing_problem(map, s->centre));
+  EXPECT_LT(s->centre.x, estimated.x);                 // away from the bar
+  EXPECT_GE(estimated.x - s->centre.x, 0.01 - 1e-9);   // at least the overlap ...
+  EXPECT_LE(s->distance, 0.01 + 0.004 + 0.005 + 1e-9);  // ... and not much more (cells, search step)
+  EXPECT_EQ(s->centre.theta, estimated.theta);
+}
+
+TEST(StartPose, NothingWithinTheShiftIsNullopt) {
+  const FootstepPlanner planner(ActionSet::nao(), ihms());
+  const TerrainMap map = bar_map();
+  EXPECT_FALSE(nearest_standable_start(planner, map, toes_into_bar(planner, 0.02), 0.005));
+  EXPECT_FALSE(nearest_standable_start(planner, map, {0.62, 0.5, 0.0}, 0.03));   // astride the bar
+}
