@@ -290,10 +290,27 @@ class Runner {
     for (auto& s : footsteps_.take()) {
       std::vector<humanav::geometry::Pose2> plan;
       for (uint32_t i = 0; i < s.data->steps._length; ++i) plan.push_back(msg::to_pose2(s.data->steps._buffer[i].pose));
+      log_special_steps(*s.data);
       if (plan.empty()) ++r.footstep_plans_empty;
       else r.footstep_plans.push_back(std::move(plan));
     }
     return status_.take();
+  }
+
+  /// The plan's special actions (and the T-step before them) in the world frame, to compare with
+  /// the simulator's true landings ("step_done ... at (x, y, yaw)" in the log).
+  void log_special_steps(const humanav_msg_FootstepPlan& plan) const {
+    if (!odom_anchor_) return;
+    for (uint32_t i = 0; i < plan.steps._length; ++i) {
+      const auto& st = plan.steps._buffer[i];
+      if (st.action == humanav_msg_STEP_PLANAR) continue;
+      const auto p = msg::to_pose2(st.pose);
+      const Eigen::Vector3d w = *odom_anchor_ * Eigen::Vector3d(p.x, p.y, 0);
+      const double yaw = p.theta + humanav::geometry::yaw_of(*odom_anchor_);
+      std::fprintf(stderr, "[nav_scenario] plan for goal %u, step %u: %s foot, action %d, planned at world (%.3f, %.3f, %.1f deg)\n",
+                   plan.goal_id, i, st.foot == humanav_msg_FOOT_LEFT ? "left" : "right", static_cast<int>(st.action), w.x(), w.y(),
+                   yaw * 180.0 / M_PI);
+    }
   }
 
   /// Odometry (odom frame) nearest to a stamp, from the recent samples.

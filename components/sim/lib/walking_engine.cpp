@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <sstream>
 
@@ -478,8 +479,11 @@ void WalkingEngine::finish_step() {
   gait_ = state_after(phase, landed_nominal);
   last_action_ = phase.step.action;
   ++status_.steps_done;
-  emit(MotionEvent::Kind::step_done, std::string(action_name(phase.step.action)) + " step of the " + foot_name(swing) +
-                                         " foot done");
+  // The true landing pose (world frame) goes with the event: evaluations compare it with plans.
+  char where[96];
+  std::snprintf(where, sizeof where, " foot done at (%.3f, %.3f, %.1f deg)", stance_world_.translation().x(),
+                stance_world_.translation().y(), yaw_of(stance_world_) * 180.0 / M_PI);
+  emit(MotionEvent::Kind::step_done, std::string(action_name(phase.step.action)) + " step of the " + foot_name(swing) + where);
 }
 
 void WalkingEngine::track(const GaitSample& sample) {
