@@ -37,6 +37,10 @@ dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
   a.max_inlier_rms = p.get_in_range("gicp.max_inlier_rms", a.max_inlier_rms, 0.0001, 0.5, "m, worse: fall back to odometry");
   a.degeneracy_ratio = p.get_in_range("gicp.degeneracy_ratio", a.degeneracy_ratio, 0.0, 0.99,
                                        "directions with less information than this x the largest keep odometry (0: off)");
+  a.estimate_tilt = p.get("gicp.estimate_tilt", a.estimate_tilt,
+                          "GICP estimates roll and pitch (false: x, y, z, yaw only, the floor levels the guess first)");
+  o.model_clouds = p.get_in_range("model_clouds", o.model_clouds, 1, 20,
+                                  "clouds in the target model (1: the previous cloud only, thesis 5.1)");
   o.level_with_floor = p.get("level_with_floor", o.level_with_floor, "rotate the estimate so that the floor found is level");
   o.max_jump_translation = p.get_in_range("max_jump_translation", o.max_jump_translation, 0.001, 1.0,
                                           "m, a larger correction falls back to odometry");
@@ -89,9 +93,9 @@ struct DepthOdometryNode {
     else if (!s.fallback.empty())
       component.log().warn("alignment not used, odometry for this step: {}", s.fallback);
     else
-      component.log().info("aligned {} points ({} ground removed) in {:.0f} ms, {:.0f} % overlap, {} of 3 planar directions unconstrained "
-                           "(odometry kept): torso ({:.3f}, {:.3f}) yaw {:.1f} deg",
-                           s.aligned_points, s.ground_points, 1e3 * (s.alignment.seconds + s.prepare_seconds), 100 * s.alignment.overlap,
+      component.log().info("aligned {} points ({} ground removed) to {} points of the last {} clouds in {:.0f} ms, {:.0f} % overlap, "
+                           "{} of 3 planar directions unconstrained (odometry kept): torso ({:.3f}, {:.3f}) yaw {:.1f} deg",
+                           s.aligned_points, s.ground_points, s.model_points, s.model_clouds, 1e3 * (s.alignment.seconds + s.prepare_seconds), 100 * s.alignment.overlap,
                            s.alignment.degenerate_directions, p.x(), p.y(), humanav::geometry::yaw_of(s.estimate) * 180 / M_PI);
   }
 

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+
 namespace {
 
 using humanav::geometry::Pose3;
@@ -178,6 +181,95 @@ TEST_F(Fixture, BadCloudsAreRefusedWithTheReason) {
   EXPECT_NE(c.add_odometry(3 * kSecond, Pose3(Eigen::Matrix4d::Constant(NAN)), Pose3::Identity()), "");
 }
 
+TEST_F(Fixture, StructureOutOfViewForAStopStillAnchorsTheNextInTheLocalModel) {
+  // Stop 1 sees a bar and a block; stop 2 the bar alone (the block hidden): the direction along
+  // the bar keeps odometry's 2 cm error. Stop 3 sees the block again: aligned to the local model
+  // (stops 1 and 2 in the corrected frame) the error is measured; aligned to stop 2 alone
+  // (the thesis' frame-to-frame) it cannot be.
+  test::SyntheticWorld both, bar_only;
+  bar_only.boxes = {{{0.8, -1.5, 0}, {0.84, 1.5, 0.06}}};
+  both.boxes = bar_only.boxes;
+  both.boxes.push_back({{0.9, 0.3, 0}, {1.1, 0.5, 0.15}});
+  both.boxes.push_back({{0.95, -0.6, 0}, {1.05, -0.4, 0.1}});
+  auto run = [&](int model_clouds) {
+    dodo::DepthOdometryOptions o;
+    o.model_clouds = model_clouds;
+    dodo::DepthOdometry d(model, o);
+    EXPECT_EQ(stop(d, kSecond, both, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
+    EXPECT_EQ(stop(d, 4 * kSecond, bar_only, standing(0.1, 0.02, 0), standing(0.1, 0, 0)).size(), 1u);
+    auto steps = stop(d, 7 * kSecond, both, standing(0.2, 0.02, 0), standing(0.2, 0, 0));
+    EXPECT_EQ(steps.size(), 1u);
+    return steps.empty() ? dodo::OdometryStep{} : steps[0];
+  };
+  const auto model = run(3), frame_to_frame = run(1);
+  ASSERT_TRUE(model.aligned) << model.fallback;
+  EXPECT_EQ(model.model_clouds, 2u);
+  EXPECT_EQ(frame_to_frame.model_clouds, 1u);
+  EXPECT_GT(model.model_points, frame_to_frame.model_points);
+  EXPECT_NEAR(model.estimate.translation().y(), 0.0, 0.006);
+  EXPECT_GT(std::abs(frame_to_frame.estimate.translation().y()), 0.012);
+}
+
+TEST(Aligner, PlanarStepKeepsTheGuessTiltAndFindsYaw) {
+  // A cluttered scene (ground removed) and the same scene turned by 2 deg yaw and tilted by
+  // 1 deg: without estimate_tilt GICP solves x, y, z and yaw only - the roll and pitch stay the
+  // guess's (the floor levelled them); with it, PCL's 6-DoF step finds the tilt as well.
+  pcl::PointCloud<pcl::PointXYZ> scene;
+  for (const auto& b : test::cluttered_world().boxes)
+    for (double x = b.min.x(); x <= b.max.x() + 1e-9; x += 0.01)
+      for (double y = b.min.y(); y <= b.max.y() + 1e-9; y += 0.01)
+        for (double z = 0.01; z <= b.max.z() + 1e-9; z += 0.01) {
+          const bool surface = x < b.min.x() + 0.005 || x > b.max.x() - 0.005 || y < b.min.y() + 0.005 ||
+                               y > b.max.y() - 0.005 || z > b.max.z() - 0.005;
+          if (surface) scene.push_back(pcl::PointXYZ(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)));
+        }
+  const Pose3 motion = pose_from_xyz_rpy(0.01, -0.01, 0, 0, 1.0 * M_PI / 180, 2.0 * M_PI / 180);
+  pcl::PointCloud<pcl::PointXYZ> moved;
+  for (const auto& p : scene) {
+    pcl::PointXYZ q;
+    q.getVector3fMap() = (motion.inverse() * p.getVector3fMap().cast<double>()).cast<float>();
+    moved.push_back(q);
+  }
+  for (bool tilt : {false, true}) {
+    dodo::AlignerOptions o;
+    o.remove_ground = false;
+    o.estimate_tilt = tilt;
+    o.degeneracy_ratio = 0;
+    dodo::Aligner aligner(o);
+    auto source = aligner.prepare(moved, 0), target = aligner.prepare(scene, 0);
+    const auto a = aligner.align(source, target, Pose3::Identity(), Eigen::Vector3d(1.2, 0, 0));
+    ASSERT_TRUE(a.converged) << a.failure;
+    EXPECT_NEAR(humanav::geometry::yaw_of(a.transform), 2.0 * M_PI / 180, 0.2 * M_PI / 180) << "estimate_tilt " << tilt;
+    const double tilt_found = std::acos(std::clamp(a.transform.linear()(2, 2), -1.0, 1.0));
+    if (tilt)
+      EXPECT_NEAR(tilt_found, 1.0 * M_PI / 180, 0.2 * M_PI / 180);
+    else
+      EXPECT_LT(tilt_found, 1e-6);
+  }
+}
+
+TEST(Aligner, ModelCloudsKeepTheirCovariancesWhenMovedAndMerged) {
+  pcl::PointCloud<pcl::PointXYZ> wall;   // a plane x = 1: GICP's covariance is flat along x
+  for (double y = -0.5; y <= 0.5; y += 0.02)
+    for (double z = 0; z <= 0.4; z += 0.02) wall.push_back(pcl::PointXYZ(1.0f, static_cast<float>(y), static_cast<float>(z)));
+  dodo::AlignerOptions no_ground;
+  no_ground.remove_ground = false;
+  dodo::Aligner a(no_ground);
+  auto cloud = a.prepare(wall, 0);
+  a.ensure_covariances(cloud);
+  ASSERT_TRUE(cloud.covariances);
+  // Turned by 90 deg about z the plane's normal is y: the covariance's flat direction turns with it.
+  const auto turned = dodo::Aligner::transformed(cloud, pose_from_xyz_rpy(0, 0, 0, 0, 0, M_PI / 2));
+  using Covariances = std::vector<Eigen::Matrix3d, Eigen::aligned_allocator<Eigen::Matrix3d>>;
+  const auto& c = std::static_pointer_cast<Covariances>(turned.covariances)->at(cloud.points->size() / 2);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c);
+  EXPECT_GT(std::abs(eig.eigenvectors().col(0).y()), 0.99);
+  EXPECT_NEAR(turned.points->at(0).y, cloud.points->at(0).x, 1e-5);
+  const auto merged = dodo::Aligner::merged({&cloud, &turned});
+  EXPECT_EQ(merged.points->size(), 2 * cloud.points->size());
+  EXPECT_EQ(std::static_pointer_cast<Covariances>(merged.covariances)->size(), merged.points->size());
+}
+
 TEST(DepthOdometryOptions, AreValidated) {
   dodo::DepthOdometryOptions o;
   EXPECT_EQ(dodo::validate(o), "");
@@ -185,6 +277,9 @@ TEST(DepthOdometryOptions, AreValidated) {
   EXPECT_NE(dodo::validate(o), "");
   o = {};
   o.aligner.min_overlap = 2;
+  EXPECT_NE(dodo::validate(o), "");
+  o = {};
+  o.model_clouds = 0;
   EXPECT_NE(dodo::validate(o), "");
 }
 

@@ -5,6 +5,9 @@
 #include <pcl/common/transforms.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/registration/gicp.h>
+#include <pcl/search/kdtree.h>
+
+#include <Eigen/Eigenvalues>
 
 #include <array>
 #include <cmath>
@@ -17,11 +20,104 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using Gicp = pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>;
 using Covariances = Gicp::MatricesVector;
 
-/// PCL's GICP, with access to the covariances it computed for the source.
+/// PCL's GICP, with access to the covariances it computed for the source, and optionally a
+/// planar inner step: PCL's outer loop (correspondences, Mahalanobis matrices
+/// M_i = (R C_i^S R^T + C_i^T)^-1, convergence test) is kept; the step that minimises
+/// sum d_i^T M_i d_i, d_i = T p_i - q_i (Segal et al. eq. 2) over T solves x, y, z and yaw only.
 class ReusingGicp : public Gicp {
  public:
   Gicp::MatricesVectorPtr source_covariances() const { return input_covariances_; }
   Gicp::MatricesVectorPtr target_covariances() const { return target_covariances_; }
+
+  void estimate_tilt(bool on) {
+    if (on)
+      rigid_transformation_estimation_ = [this](const Cloud& s, const pcl::Indices& si, const Cloud& t, const pcl::Indices& ti,
+                                                Eigen::Matrix4f& T) { estimateRigidTransformationBFGS(s, si, t, ti, T); };
+    else
+      rigid_transformation_estimation_ = [this](const Cloud& s, const pcl::Indices& si, const Cloud& t, const pcl::Indices& ti,
+                                                Eigen::Matrix4f& T) { planar_step(s, si, t, ti, T); };
+  }
+
+  void covariances_of(const Cloud::ConstPtr& cloud, Covariances& out) {
+    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+    tree->setInputCloud(cloud);
+    computeCovariances<pcl::PointXYZ>(cloud, tree, out);
+  }
+
+ private:
+  /// GICP's cost over (x, y, z, yaw) of the increment T (target frame, z up), roll = pitch = 0.
+  /// PCL's own step with two parameters less: the cost and gradient averaged over the
+  /// correspondences as in PCL's functor, minimised by PCL's BFGS with its settings and its
+  /// gradient-tolerance stop (which is what keeps a direction that only the in-plane terms
+  /// constrain - sliding along a bar - at the guess).
+  struct PlanarCost : BFGSDummyFunctor<double, 4> {
+    const ReusingGicp& gicp;
+    const Cloud& source;
+    const pcl::Indices& si;
+    const Cloud& target;
+    const pcl::Indices& ti;
+    PlanarCost(const ReusingGicp& g, const Cloud& s, const pcl::Indices& sidx, const Cloud& t, const pcl::Indices& tidx)
+        : gicp(g), source(s), si(sidx), target(t), ti(tidx) {}
+
+    double operator()(const VectorType& x) override {
+      double f = 0;
+      VectorType g;
+      fdf(x, f, g);
+      return f;
+    }
+    void df(const VectorType& x, VectorType& g) override {
+      double f = 0;
+      fdf(x, f, g);
+    }
+    void fdf(const VectorType& x, double& f, VectorType& g) override {
+      const double c = std::cos(x(3)), s = std::sin(x(3));
+      f = 0;
+      g.setZero();
+      for (size_t i = 0; i < si.size(); ++i) {
+        const Eigen::Vector3d p = source[static_cast<size_t>(si[i])].getVector3fMap().cast<double>();
+        const Eigen::Vector3d rp(c * p.x() - s * p.y(), s * p.x() + c * p.y(), p.z());
+        const Eigen::Vector3d d = rp + x.head<3>() - target[static_cast<size_t>(ti[i])].getVector3fMap().cast<double>();
+        const Eigen::Vector3d Md = gicp.mahalanobis(static_cast<size_t>(si[i])) * d;
+        f += d.dot(Md);
+        g.head<3>() += 2 * Md;
+        g(3) += 2 * Md.dot(Eigen::Vector3d(-rp.y(), rp.x(), 0));   // d(R_z p)/d yaw
+      }
+      const double n = static_cast<double>(si.size());
+      f /= n;
+      g /= n;
+    }
+    BFGSSpace::Status checkGradient(const VectorType& g) override {
+      const bool done = g.head<3>().norm() < gicp.translation_gradient_tolerance_ && std::abs(g(3)) < gicp.rotation_gradient_tolerance_;
+      return done ? BFGSSpace::Success : BFGSSpace::Running;
+    }
+  };
+
+  void planar_step(const Cloud& source, const pcl::Indices& si, const Cloud& target, const pcl::Indices& ti, Eigen::Matrix4f& T) const {
+    if (si.size() < min_number_correspondences_) throw pcl::PCLException("too few correspondences for the planar GICP step");
+    Eigen::Matrix<double, 4, 1> x(T(0, 3), T(1, 3), T(2, 3), std::atan2(T(1, 0), T(0, 0)));
+    PlanarCost cost(*this, source, si, target, ti);
+    BFGS<PlanarCost> bfgs(cost);
+    bfgs.parameters.sigma = 0.01;   // PCL's settings (estimateRigidTransformationBFGS)
+    bfgs.parameters.rho = 0.01;
+    bfgs.parameters.tau1 = 9;
+    bfgs.parameters.tau2 = 0.05;
+    bfgs.parameters.tau3 = 0.5;
+    bfgs.parameters.order = 3;
+    bfgs.minimizeInit(x);
+    int result = BFGSSpace::Running;
+    for (int i = 0; i < max_inner_iterations_ && result == BFGSSpace::Running; ++i) {
+      result = bfgs.minimizeOneStep(x);
+      if (result) break;
+      result = bfgs.testGradient();
+    }
+    if (result != BFGSSpace::NoProgress && result != BFGSSpace::Success && result != BFGSSpace::Running)
+      throw pcl::PCLException("the planar GICP step did not converge");
+    if (!x.allFinite()) throw pcl::PCLException("the planar GICP step is not finite");
+    Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
+    t.topLeftCorner<3, 3>() = Eigen::AngleAxisd(x(3), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    t.topRightCorner<3, 1>() = x.head<3>();
+    T = t.cast<float>();
+  }
 };
 
 /// A small rigid motion as (translation, rotation vector) and back.
@@ -72,6 +168,9 @@ Aligner::Aligner(const AlignerOptions& options) : options_(options), impl_(std::
   g.setMaximumIterations(options_.max_iterations);
   g.setTransformationEpsilon(options_.transformation_epsilon);
   g.setRotationEpsilon(options_.rotation_epsilon);
+  g.setTranslationGradientTolerance(options_.gradient_tolerance);
+  g.setRotationGradientTolerance(options_.gradient_tolerance);
+  g.estimate_tilt(options_.estimate_tilt);
 }
 
 Aligner::~Aligner() = default;
@@ -157,7 +256,8 @@ geometry::Pose3 Aligner::remap_degenerate(const Cloud& aligned, const geometry::
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Hp);
   const double largest = eig.eigenvalues().maxCoeff();
   if (!(largest > 0)) return result;
-  Eigen::Matrix<double, 6, 1> delta = to_twist(guess.inverse() * result);
+  // The increment on the left (target frame), as H's Jacobian: result = exp(delta) guess.
+  Eigen::Matrix<double, 6, 1> delta = to_twist(result * guess.inverse());
   const Eigen::Vector3d planar_delta(delta(0), delta(1), delta(5));
   Eigen::Vector3d kept = Eigen::Vector3d::Zero();
   for (int i = 0; i < 3; ++i) {
@@ -167,7 +267,46 @@ geometry::Pose3 Aligner::remap_degenerate(const Cloud& aligned, const geometry::
   }
   if (!a.degenerate_directions) return result;
   delta(0) = kept(0), delta(1) = kept(1), delta(5) = kept(2);
-  return guess * from_twist(delta);
+  return from_twist(delta) * guess;
+}
+
+void Aligner::ensure_covariances(PreparedCloud& cloud) const {
+  if (cloud.covariances || cloud.points->size() < static_cast<size_t>(options_.k_correspondences)) return;
+  auto covariances = std::make_shared<Covariances>();
+  impl_->gicp.covariances_of(cloud.points, *covariances);
+  cloud.covariances = covariances;
+}
+
+PreparedCloud Aligner::transformed(const PreparedCloud& cloud, const geometry::Pose3& pose) {
+  PreparedCloud out = cloud;
+  out.points.reset(new Cloud);
+  pcl::transformPointCloud(*cloud.points, *out.points, Eigen::Affine3f(pose.matrix().cast<float>()));
+  out.ground_normal = pose.linear() * cloud.ground_normal;
+  if (cloud.covariances) {
+    const auto& in = *std::static_pointer_cast<Covariances>(cloud.covariances);
+    auto rotated = std::make_shared<Covariances>();
+    rotated->reserve(in.size());
+    const Eigen::Matrix3d R = pose.linear();
+    for (const auto& c : in) rotated->push_back(R * c * R.transpose());
+    out.covariances = rotated;
+  }
+  return out;
+}
+
+PreparedCloud Aligner::merged(const std::vector<const PreparedCloud*>& clouds) {
+  PreparedCloud out;
+  out.points.reset(new Cloud);
+  auto covariances = std::make_shared<Covariances>();
+  for (const auto* c : clouds) {
+    if (!c->covariances) continue;   // ensure_covariances() first: a target point needs its covariance
+    *out.points += *c->points;
+    const auto& in = *std::static_pointer_cast<Covariances>(c->covariances);
+    covariances->insert(covariances->end(), in.begin(), in.end());
+    out.input_points += c->input_points;
+  }
+  out.points->is_dense = true;
+  out.covariances = covariances;
+  return out;
 }
 
 Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geometry::Pose3& guess, const Eigen::Vector3d& centre) {

@@ -9,6 +9,7 @@ namespace humanav::depth_odometry {
 std::string validate(const DepthOdometryOptions& o) {
   if (auto why = validate(o.views); !why.empty()) return why;
   if (auto why = validate(o.aligner); !why.empty()) return why;
+  if (o.model_clouds < 1 || o.model_clouds > 20) return "model_clouds must be in [1, 20]";
   if (!(o.max_jump_translation > 0) || !(o.max_jump_rotation > 0)) return "max_jump_translation and max_jump_rotation must be positive";
   if (!(o.max_level_angle > 0)) return "max_level_angle must be positive";
   return "";
@@ -37,16 +38,27 @@ std::string DepthOdometry::jump_too_large(const geometry::Pose3& guess, const ge
 }
 
 /// Rotates the correction about the stance sole so that the floor's normal points up.
-double DepthOdometry::level(const Eigen::Vector3d& floor_normal_in_odom, const CombinedCloud& cloud) {
-  const Eigen::Vector3d n = correction_.linear() * floor_normal_in_odom;
-  const double tilt = std::acos(std::clamp(n.z(), -1.0, 1.0));
-  if (tilt > options_.max_level_angle) return 0;
-  const Eigen::Vector3d pivot = correction_ * cloud.stance_sole_in_odom.translation();
+geometry::Pose3 DepthOdometry::levelled(const geometry::Pose3& k, const Eigen::Vector3d& floor_normal_in_odom,
+                                        const CombinedCloud& cloud, double& tilt) const {
+  const Eigen::Vector3d n = k.linear() * floor_normal_in_odom;
+  tilt = std::acos(std::clamp(n.z(), -1.0, 1.0));
+  if (tilt > options_.max_level_angle) {
+    tilt = 0;
+    return k;
+  }
+  const Eigen::Vector3d pivot = k * cloud.stance_sole_in_odom.translation();
   geometry::Pose3 level = geometry::Pose3::Identity();
   level.linear() = Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   level.translation() = pivot - level.linear() * pivot;
-  correction_ = level * correction_;
-  return tilt;
+  return level * k;
+}
+
+void DepthOdometry::add_to_model(PreparedCloud&& cloud) {
+  aligner_.ensure_covariances(cloud);
+  target_.reset();
+  if (!cloud.covariances) return;   // too few points to be a target
+  model_.push_front(Aligner::transformed(cloud, correction_));
+  while (model_.size() > static_cast<size_t>(std::max(1, options_.model_clouds))) model_.pop_back();
 }
 
 OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
@@ -59,24 +71,35 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   s.prepare_seconds = thread_seconds() - t0;
   s.ground_points = prepared.ground_points;
   s.aligned_points = prepared.points->size();
-  if (!previous_) {
-    s.first = true;   // x_0 = x_hat_0: the first cloud anchors the corrected frame at the odom frame
+  const bool level = options_.level_with_floor && prepared.ground_found;
+  // (5.1) x_t = x_{t-1} (+) odometry delta, i.e. K_{t-1}; levelled first when GICP keeps the tilt.
+  const bool level_first = level && !options_.aligner.estimate_tilt;
+  const geometry::Pose3 guess = level_first ? levelled(correction_, prepared.ground_normal, cloud, s.levelled) : correction_;
+  if (model_.empty()) {
+    s.first = !previous_seen_;   // the first cloud anchors the corrected frame at the odom frame: x_0 = x_hat_0
+    if (previous_seen_)
+      s.fallback = "too few points to align: no earlier cloud kept " + std::to_string(options_.aligner.k_correspondences) +
+                   " points after ground removal and thinning";
   } else {
-    // Both clouds are in the odom frame of the odometry: R = I is the odometry-propagated guess.
-    s.alignment = aligner_.align(prepared, *previous_, geometry::Pose3::Identity(), cloud.torso_in_odom.translation());
-    s.fallback = s.alignment.failure;
-    const geometry::Pose3 candidate = correction_ * s.alignment.transform;
-    if (s.fallback.empty()) s.fallback = jump_too_large(correction_ * cloud.torso_in_odom, candidate * cloud.torso_in_odom);
-    if (s.fallback.empty()) {
-      correction_ = candidate;
-      s.aligned = true;
+    if (!target_) {
+      std::vector<const PreparedCloud*> clouds;
+      for (const auto& c : model_) clouds.push_back(&c);
+      target_ = Aligner::merged(clouds);
     }
+    s.model_clouds = model_.size();
+    s.model_points = target_->points->size();
+    s.alignment = aligner_.align(prepared, *target_, guess, guess * cloud.torso_in_odom.translation());
+    s.fallback = s.alignment.failure;
+    if (s.fallback.empty()) s.fallback = jump_too_large(guess * cloud.torso_in_odom, s.alignment.transform * cloud.torso_in_odom);
+    s.aligned = s.fallback.empty();
   }
-  if (options_.level_with_floor && prepared.ground_found) s.levelled = level(prepared.ground_normal, cloud);
+  previous_seen_ = true;
+  correction_ = s.aligned ? s.alignment.transform : guess;
+  if (level && !level_first) correction_ = levelled(correction_, prepared.ground_normal, cloud, s.levelled);
   s.correction = correction_;
   s.estimate = correction_ * cloud.torso_in_odom;
   s.stance_sole = correction_ * cloud.stance_sole_in_odom;
-  previous_ = std::move(prepared);
+  add_to_model(std::move(prepared));
   return s;
 }
 

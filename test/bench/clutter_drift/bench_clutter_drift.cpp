@@ -31,10 +31,16 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+double step_yaw_error(const ClutterDriftResult& r, size_t i, humanav::geometry::Pose3 Stop::*estimate);
+Eigen::Vector3d step_position_error(const ClutterDriftResult& r, size_t i, humanav::geometry::Pose3 Stop::*estimate);
+
 struct Summary {
   double depth_cm = NAN, depth_deg = NAN, odometry_cm = NAN, odometry_deg = NAN;
   double alignment_s = NAN, plain_s = NAN, heightmap_ms = NAN;
   int aligned = 0, fallbacks = 0;
+  // RMS over the stops of the error of the motion since the previous stop: less at the mercy of
+  // errors cancelling than the endpoint drift.
+  double step_yaw_rms_deg = NAN, step_xy_rms_cm = NAN;
   double ratio() const { return plain_s / alignment_s; }
 };
 
@@ -55,20 +61,47 @@ Summary summarise(const ClutterDriftResult& r) {
     st.aligned ? ++s.aligned : ++s.fallbacks;
   }
   for (const auto& st : r.stops) map.push_back(st.heightmap_ms);
+  double yaw2 = 0, xy2 = 0;
+  for (size_t i = 1; i < r.stops.size(); ++i) {
+    yaw2 += std::pow(step_yaw_error(r, i, &Stop::estimate), 2);
+    xy2 += step_position_error(r, i, &Stop::estimate).head<2>().squaredNorm();
+  }
+  s.step_yaw_rms_deg = std::sqrt(yaw2 / static_cast<double>(r.stops.size() - 1));
+  s.step_xy_rms_cm = std::sqrt(xy2 / static_cast<double>(r.stops.size() - 1));
   s.alignment_s = median(align);
   s.plain_s = median(plain);
   s.heightmap_ms = median(map);
   return s;
 }
 
+/// Signed yaw error (deg) of the motion from the previous stop: where the yaw drift comes from.
+double step_yaw_error(const ClutterDriftResult& r, size_t i, humanav::geometry::Pose3 Stop::*estimate) {
+  if (i == 0) return 0;
+  using humanav::geometry::relative, humanav::geometry::yaw_of;
+  const auto& a = r.stops[i - 1];
+  const auto& b = r.stops[i];
+  return kDeg * humanav::geometry::normalize_angle(yaw_of(relative(a.*estimate, b.*estimate)) - yaw_of(relative(a.truth, b.truth)));
+}
+
+/// Signed position error (cm) of the motion from the previous stop, in the previous stop's frame.
+Eigen::Vector3d step_position_error(const ClutterDriftResult& r, size_t i, humanav::geometry::Pose3 Stop::*estimate) {
+  if (i == 0) return Eigen::Vector3d::Zero();
+  using humanav::geometry::relative;
+  const auto& a = r.stops[i - 1];
+  const auto& b = r.stops[i];
+  return 100 * (relative(a.*estimate, b.*estimate).translation() - relative(a.truth, b.truth).translation());
+}
+
 void print_table(const ClutterDriftResult& r, const Summary& s) {
-  std::printf("%4s %7s %8s %8s %8s %8s %8s %8s %9s %s\n", "stop", "walked", "odo cm", "odo deg", "depth cm", "depth deg",
-              "align s", "plain s", "map ms", "alignment");
+  std::printf("%4s %7s %8s %8s %8s %9s %7s %7s %7s %7s %8s %8s %9s %s\n", "stop", "walked", "odo cm", "odo deg", "depth cm", "depth deg",
+              "odo dψ", "dep dψ", "dep dx", "dep dy", "align s", "plain s", "map ms", "alignment");
   for (size_t i = 0; i < r.stops.size(); ++i) {
     const auto& st = r.stops[i];
-    std::printf("%4zu %7.3f %8.2f %8.2f %8.2f %9.2f %8.3f %8.3f %9.2f %s\n", i, st.walked,
+    const Eigen::Vector3d dp = step_position_error(r, i, &Stop::estimate);
+    std::printf("%4zu %7.3f %8.2f %8.2f %8.2f %9.2f %7.2f %7.2f %7.2f %7.2f %8.3f %8.3f %9.2f %s\n", i, st.walked,
                 100 * humanav::bench::xy_error(st, st.odometry), kDeg * humanav::bench::yaw_error(st, st.odometry),
                 100 * humanav::bench::xy_error(st, st.estimate), kDeg * humanav::bench::yaw_error(st, st.estimate),
+                step_yaw_error(r, i, &Stop::odometry), step_yaw_error(r, i, &Stop::estimate), dp.x(), dp.y(),
                 st.alignment_s, st.plain_alignment_s, st.heightmap_ms,
                 i == 0 ? "first" : st.aligned ? "GICP" : ("fallback: " + st.fallback).c_str());
   }
@@ -77,6 +110,8 @@ void print_table(const ClutterDriftResult& r, const Summary& s) {
   std::printf("%-34s %10.2f %10s %10.2f\n", "depth_odometry drift deg/m", s.depth_deg, "<= 0.5", 0.99);
   std::printf("%-34s %10.2f %10s %10.1f\n", "odometry drift cm/m", s.odometry_cm, "", 15.3);
   std::printf("%-34s %10.2f %10s %10.2f\n", "odometry drift deg/m", s.odometry_deg, "", 1.76);
+  std::printf("%-34s %10.2f\n", "depth step yaw error RMS deg", s.step_yaw_rms_deg);
+  std::printf("%-34s %10.2f\n", "depth step xy error RMS cm", s.step_xy_rms_cm);
   std::printf("%-34s %10.3f %10s %10.2f\n", "alignment s (median)", s.alignment_s, "<= 0.1", 0.41);
   std::printf("%-34s %10.3f\n", "plain GICP on raw clouds s (median)", s.plain_s);
   std::printf("%-34s %10.1f\n", "speed-up over plain GICP (ratio)", s.ratio());
@@ -86,23 +121,27 @@ void print_table(const ClutterDriftResult& r, const Summary& s) {
               r.error.c_str());
 }
 
-void write_json(const ClutterDriftResult& r, const Summary& s, uint64_t seed, double wall, const std::string& path) {
+void write_json(const ClutterDriftResult& r, const Summary& s, const humanav::bench::ClutterDriftOptions& o, double wall,
+                const std::string& path) {
   auto num = [](double v) {
     std::ostringstream o;
     if (std::isfinite(v)) o << std::setprecision(6) << v; else o << "null";
     return o.str();
   };
   std::ofstream out(path);
-  out << "{\n  \"benchmark\": \"clutter_drift\",\n  \"seed\": " << seed << ",\n"
+  out << "{\n  \"benchmark\": \"clutter_drift\",\n  \"seed\": " << o.seed << ",\n"
       << "  \"walked_m\": " << num(r.walked()) << ",\n  \"stops\": " << r.stops.size() << ",\n"
       << "  \"depth_odometry_drift_cm_per_m\": " << num(s.depth_cm) << ",\n"
       << "  \"depth_odometry_drift_deg_per_m\": " << num(s.depth_deg) << ",\n"
       << "  \"odometry_drift_cm_per_m\": " << num(s.odometry_cm) << ",\n"
       << "  \"odometry_drift_deg_per_m\": " << num(s.odometry_deg) << ",\n"
+      << "  \"depth_step_yaw_error_rms_deg\": " << num(s.step_yaw_rms_deg) << ",\n"
+      << "  \"depth_step_xy_error_rms_cm\": " << num(s.step_xy_rms_cm) << ",\n"
       << "  \"alignment_s_median\": " << num(s.alignment_s) << ",\n"
       << "  \"plain_gicp_alignment_s_median\": " << num(s.plain_s) << ",\n"
       << "  \"alignment_speed_ratio\": " << num(s.ratio()) << ",\n"
       << "  \"heightmap_update_ms_median\": " << num(s.heightmap_ms) << ",\n"
+      << "  \"model_clouds\": " << o.depth.model_clouds << ",\n  \"estimate_tilt\": " << (o.depth.aligner.estimate_tilt ? "true" : "false") << ",\n"
       << "  \"aligned_stops\": " << s.aligned << ",\n  \"fallback_stops\": " << s.fallbacks << ",\n"
       << "  \"collisions\": " << r.collisions << ",\n  \"falls\": " << r.falls << ",\n"
       << "  \"course_error\": \"" << r.error << "\",\n"
@@ -173,11 +212,15 @@ int main(int argc, char** argv) {
   app.add_option("--resolution", options.heightmap_resolution, "heightmap resolution (m)");
   app.add_flag("--no-plain", no_plain, "skip the plain-GICP baseline");
   app.add_option("--degeneracy-ratio", options.depth.aligner.degeneracy_ratio, "degeneracy-aware remapping threshold (0: off)");
+  app.add_option("--model-clouds", options.depth.model_clouds, "clouds in the local target model (1: previous cloud only, thesis 5.1)");
+  bool planar = false;
+  app.add_flag("--planar", planar, "GICP solves x, y, z, yaw only, the floor levels the guess first (AlignerOptions::estimate_tilt off)");
   bool no_level = false;
   app.add_flag("--no-level", no_level, "do not level the estimate with the floor");
   CLI11_PARSE(app, argc, argv);
   options.plain_gicp = !no_plain;
   options.depth.level_with_floor = !no_level;
+  if (planar) options.depth.aligner.estimate_tilt = false;
 
   const auto t0 = std::chrono::steady_clock::now();
   const auto result = humanav::bench::run_clutter_drift(options);
@@ -186,7 +229,7 @@ int main(int argc, char** argv) {
   print_table(result, summary);
   std::filesystem::path json(output);
   if (json.has_parent_path()) std::filesystem::create_directories(json.parent_path());
-  write_json(result, summary, options.seed, wall, output);
+  write_json(result, summary, options, wall, output);
   const auto stem = (json.parent_path() / json.stem()).string();
   write_trajectories(result, summary, stem + ".png");
   write_heightmap(result.heightmap, stem + "_heightmap.png");

@@ -138,6 +138,9 @@ class Course {
       FILE* f = std::fopen((std::string(dump) + "/stop_" + std::to_string(result_.stops.size()) + ".xyz").c_str(), "w");
       for (const auto& p : *prepared.points) std::fprintf(f, "%.4f %.4f %.4f\n", p.x, p.y, p.z);
       std::fclose(f);
+      f = std::fopen((std::string(dump) + "/stop_" + std::to_string(result_.stops.size()) + "_raw.xyz").c_str(), "w");
+      for (size_t i = 0; i < c.points->size(); i += 7) std::fprintf(f, "%.4f %.4f %.4f\n", (*c.points)[i].x, (*c.points)[i].y, (*c.points)[i].z);
+      std::fclose(f);
     }
     Stop s;
     s.stamp_ns = c.stamp_ns;

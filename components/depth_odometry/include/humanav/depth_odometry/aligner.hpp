@@ -13,6 +13,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace humanav::depth_odometry {
 
@@ -33,6 +34,7 @@ struct AlignerOptions {
   int max_iterations = 40;
   double transformation_epsilon = 1e-6;
   double rotation_epsilon = 2e-4;
+  double gradient_tolerance = 1e-2;          // PCL's inner BFGS stop (translation and rotation gradient)
   size_t min_points = 150;                   // fewer after filtering: not enough structure to align
   // The result is judged by the overlap it produced, not by PCL's fitness score (the mean squared
   // distance of all correspondences within max_correspondence_distance, which parts of the
@@ -46,6 +48,11 @@ struct AlignerOptions {
   // information at the solution with an eigenvalue below degeneracy_ratio x the largest keep the
   // odometry guess.
   double degeneracy_ratio = 0.02;            // 0: off
+  // Roll and pitch. true (default): PCL's 6-DoF GICP step; the floor levels the result after it.
+  // false: the floor levels the guess first and GICP solves x, y, z and yaw only (PCL's BFGS on
+  // GICP's cost with two parameters less). Meant against the tilt/yaw coupling on a bar alone;
+  // measured on the clutter course it is worse on the steps (docs/depth_odometry.md): default true.
+  bool estimate_tilt = true;
 };
 
 /// Why the options are unusable (empty when fine).
@@ -79,6 +86,13 @@ class Aligner {
 
   /// Ground removal (floor near `floor_height`, z up) and thinning.
   PreparedCloud prepare(const pcl::PointCloud<pcl::PointXYZ>& cloud, double floor_height) const;
+  /// GICP's per-point covariances (k_correspondences neighbours) when the cloud has none yet, so
+  /// that it can join a target model (the first cloud, or one that was never a source).
+  void ensure_covariances(PreparedCloud& cloud) const;
+  /// `cloud` moved by `pose`: points and their covariances (rotated: C' = R C R^T).
+  static PreparedCloud transformed(const PreparedCloud& cloud, const geometry::Pose3& pose);
+  /// One target from several clouds (each with covariances), e.g. the last clouds in a common frame.
+  static PreparedCloud merged(const std::vector<const PreparedCloud*>& clouds);
   /// Aligns `source` to `target` starting from `guess`; stores the source's covariances in it.
   /// GICP runs on both clouds shifted by -centre (a point near the robot): rotations are then
   /// about the robot, not about a distant origin where they couple with translation and make

@@ -12,10 +12,18 @@
 // stop's cloud by a few tenths of a degree - a floor 1 m away then lies millimetres high or low
 // in the heightmap, enough to make a footprint "not flat". level_with_floor rotates K_t about the
 // stance sole so that the floor the ground removal found (the one the robot stands on) is level.
+//
+// Generalisation (docs/depth_odometry.md "Local model"): the alignment runs in the corrected
+// frame. The target is the last model_clouds clouds there (frame-to-model; 1, the default, is
+// the thesis' previous cloud), the guess is G = K_{t-1} (the thesis' initialisation), GICP
+// finds K_t with K_t C_t ~ model_{t-1} and the cloud joins the model as K_t C_t. With
+// AlignerOptions::estimate_tilt = false the levelling comes first (G = L K_{t-1}) and GICP
+// solves x, y, z and yaw only.
 
 #include <humanav/depth_odometry/aligner.hpp>
 #include <humanav/depth_odometry/view_collector.hpp>
 
+#include <deque>
 #include <optional>
 #include <string>
 
@@ -28,6 +36,12 @@ struct DepthOdometryOptions {
   double max_jump_rotation = 4.0 * M_PI / 180; // rad
   bool level_with_floor = true;
   double max_level_angle = 3.0 * M_PI / 180;  // a floor tilted more than this is not levelled (not the floor)
+  // Clouds in the target model (the newest first). 1: the previous cloud alone (thesis 5.1).
+  // More: each cloud is aligned to the views of the last stops in the corrected frame, so
+  // structure hidden for one stop still anchors the next, and while the same structure stays
+  // in view consecutive errors do not add up. On the clutter course 3 was not better than 1
+  // (docs/depth_odometry.md): the thesis' frame-to-frame stays the default.
+  int model_clouds = 1;
 };
 
 /// Why the options are unusable (empty when fine).
@@ -45,6 +59,7 @@ struct OdometryStep {
   std::string fallback;                          // why odometry was used instead (empty: aligned or first)
   Alignment alignment;
   size_t points = 0, ground_points = 0, aligned_points = 0;
+  size_t model_clouds = 0, model_points = 0;     // the target: clouds of the local model, their points
   double prepare_seconds = 0;                    // ground removal and thinning
   double levelled = 0;                           // rad the floor was tilted in the corrected frame
 };
@@ -75,12 +90,17 @@ class DepthOdometry {
 
  private:
   std::string jump_too_large(const geometry::Pose3& guess, const geometry::Pose3& result) const;
-  double level(const Eigen::Vector3d& floor_normal_in_odom, const CombinedCloud& cloud);
+  /// The correction `k` rotated about the stance sole so that the floor is level; `tilt` gets the angle removed.
+  geometry::Pose3 levelled(const geometry::Pose3& k, const Eigen::Vector3d& floor_normal_in_odom, const CombinedCloud& cloud,
+                           double& tilt) const;
+  void add_to_model(PreparedCloud&& cloud);
 
   DepthOdometryOptions options_;
   ViewCollector views_;
   Aligner aligner_;
-  std::optional<PreparedCloud> previous_;
+  std::deque<PreparedCloud> model_;               // corrected frame, newest first
+  std::optional<PreparedCloud> target_;           // model_ merged (rebuilt when the model changes)
+  bool previous_seen_ = false;
   geometry::Pose3 correction_ = geometry::Pose3::Identity();
 };
 
