@@ -18,6 +18,7 @@ humanav_library(humanav_calibration
     lib/robot_calibration.cpp
     lib/posture_measurement.cpp
     lib/evaluation.cpp
+    lib/noise_model.cpp
   DEPS humanav_robot humanav_camera Ceres::ceres ${OpenCV_LIBS}
   PRIVATE_DEPS yaml-cpp spdlog::spdlog)
 target_include_directories(humanav_calibration SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

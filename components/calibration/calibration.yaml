@@ -10,6 +10,7 @@ markers: {end_effectors: [l_hand, r_hand, l_foot, r_foot],
 pool: {postures_per_end_effector: 750, image_margin_px: 40.0, sight_radius_m: 0.02, max_view_angle_deg: 60.0, seed: 1}
 selection: {index: D, postures: 25, restarts: 10, reoptimize: true, seed: 1, shortlist: 0}
 solve: {loss: huber, huber_scale_px: 1.0, adapt_huber_scale: true, max_iterations: 100, end_effectors: []}
+noise: {weighted: true, detector_sigma_px: 0.05, encoder_sigma_deg: 0.0289}   # per-observation covariance; false: (2.6)
 motion: {max_speed_rad_s: 1.0, min_duration_s: 0.5, via_neutral: true}
 settle: {window_s: 0.3, tolerance_deg: 0.3, average_joint_readings: true,
          ack_timeout_s: 2.0, motion_margin_s: 3.0, timeout_s: 3.0, image_timeout_s: 2.0}

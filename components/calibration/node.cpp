@@ -103,6 +103,12 @@ NodeConfig read_config(Params& p) {
   sel.solve.huber_scale_px = p.get_in_range("solve.huber_scale_px", sel.solve.huber_scale_px, 0.01, 1000.0, "b of (2.21)");
   sel.solve.adapt_huber_scale = p.get("solve.adapt_huber_scale", true, "b follows the inliers' noise (docs/calibration.md)");
   sel.solve.max_iterations = p.get_in_range("solve.max_iterations", 100, 1, 10000, "LM iterations per solve");
+  sel.solve.noise.enabled = p.get("noise.weighted", true, "weighted least squares and whitened indices (noise_model.hpp)");
+  sel.solve.noise.detector_sigma_px =
+      p.get_in_range("noise.detector_sigma_px", sel.solve.noise.detector_sigma_px, 1e-4, 100.0, "board centre, px per axis");
+  sel.solve.noise.encoder_sigma_rad =
+      p.get_in_range("noise.encoder_sigma_deg", sel.solve.noise.encoder_sigma_rad * 180.0 / M_PI, 1e-5, 10.0,
+                     "one encoder reading (Nao: 0.1 deg resolution / sqrt(12))") * M_PI / 180.0;
   const auto chains = p.get("solve.end_effectors", std::vector<std::string>{}, "calibrate only these chains (empty: all)");
   sel.solve.parameters = cal::ParameterSelection::only(chains);
   pool.end_effectors = chains;

@@ -3,6 +3,7 @@
 # rendered simulator images comes with the simulator.
 humanav_test(test_calibration_model SOURCES test_calibration_model.cpp DEPS humanav_calibration LABELS calibration)
 humanav_test(test_calibration_optimizer SOURCES test_optimizer.cpp DEPS humanav_calibration LABELS calibration)
+humanav_test(test_calibration_noise_model SOURCES test_noise_model.cpp DEPS humanav_calibration LABELS calibration)
 humanav_test(test_calibration_selection SOURCES test_selection.cpp DEPS humanav_calibration LABELS calibration)
 humanav_test(test_calibration_detector SOURCES test_marker_detector.cpp DEPS humanav_calibration LABELS calibration)
 humanav_test(test_calibration_camera SOURCES test_camera_calibration.cpp DEPS humanav_calibration LABELS calibration)

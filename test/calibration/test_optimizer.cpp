@@ -117,7 +117,7 @@ TEST(Optimizer, DropsTheGrossOutliersOfTheRobustSolveAndSaysWhy) {
   const CalibrationResult fit = calibrate(m, corrupted, s.robot.nominal);
   std::vector<int> dropped;
   for (const auto& k : fit.skipped) {
-    EXPECT_NE(k.reason.find("outlier: residual"), std::string::npos) << k.reason;
+    EXPECT_NE(k.reason.find("outlier: standardised residual"), std::string::npos) << k.reason;
     dropped.push_back(k.index);
   }
   std::sort(dropped.begin(), dropped.end());
@@ -130,6 +130,30 @@ TEST(Optimizer, DropsTheGrossOutliersOfTheRobustSolveAndSaysWhy) {
   plain.reject_outliers_sigmas = 0;
   EXPECT_TRUE(calibrate(m, corrupted, s.robot.nominal, plain).skipped.empty());
   EXPECT_TRUE(calibrate(m, clean, s.robot.nominal).skipped.empty()) << "no inlier is ever dropped";
+}
+
+// Gross outliers concentrated on one chain bend that chain's offsets during the Huber solve,
+// so that its inliers get large residuals too; data snooping drops the worst one at a time and
+// re-solves, which gives the bent inliers back (a one-shot threshold would drop them as well).
+TEST(Optimizer, DataSnoopingRecoversFromOutliersConcentratedOnOneChain) {
+  const Scenario& s = scenario();
+  const auto& m = s.robot.model;
+  const auto clean = pick(s.observations, well_chosen_60());
+  auto corrupted = clean;
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 640.0), v(0.0, 480.0);
+  std::vector<int> bad;
+  const int foot = m.end_effector_index("r_foot");
+  for (int i = 0; i < 60 && bad.size() < 6; ++i)
+    if (corrupted[i].end_effector == foot) bad.push_back(i), corrupted[i].pixel = {u(rng), v(rng)};
+  ASSERT_EQ(bad.size(), 6u);
+  const CalibrationResult fit = calibrate(m, corrupted, s.robot.nominal);
+  std::vector<int> dropped;
+  for (const auto& k : fit.skipped) dropped.push_back(k.index);
+  std::sort(dropped.begin(), dropped.end());
+  EXPECT_EQ(dropped, bad);
+  const double clean_rmse = rmse_px(m, calibrate(m, clean, s.robot.nominal).parameters, s.validation);
+  EXPECT_LT(rmse_px(m, fit.parameters, s.validation), 1.2 * clean_rmse);
 }
 
 TEST(Optimizer, RefusesWithoutObservationsCountingTheParametersAskedFor) {

@@ -58,11 +58,18 @@ std::optional<ObservabilityIndex> parse_observability_index(const std::string& n
 // ---- PoolJacobian ----
 
 PoolJacobian::PoolJacobian(const CalibrationModel& model, const CalibrationParameters& theta,
-                           const std::vector<Posture>& pool, const ParameterSelection& selection) {
+                           const std::vector<Posture>& pool, const ParameterSelection& selection,
+                           const NoiseModel& noise) {
   const std::vector<int> columns = active_parameters(model, selection);
   rows_.resize(2 * static_cast<Eigen::Index>(pool.size()), static_cast<Eigen::Index>(columns.size()));
+  std::vector<Eigen::Matrix2d> covariances;
+  if (noise.enabled)
+    for (const Posture& p : pool)
+      covariances.push_back(measurement_covariance(model, theta, p.end_effector, p.joints, noise).total());
+  const double reference = reference_variance(covariances);
   for (size_t i = 0; i < pool.size(); ++i) {
-    const auto J = prediction_jacobian(model, theta, pool[i].end_effector, pool[i].joints);
+    Eigen::Matrix<double, 2, Eigen::Dynamic> J = prediction_jacobian(model, theta, pool[i].end_effector, pool[i].joints);
+    if (noise.enabled) J = whitener(covariances[i], reference) * J;   // W_i^(1/2) J_i
     for (size_t c = 0; c < columns.size(); ++c) rows_.block<2, 1>(2 * i, c) = J.col(columns[c]);
   }
   prescale();

@@ -1,4 +1,5 @@
 #include <humanav/calibration/marker_projection.hpp>
+#include <humanav/calibration/noise_model.hpp>
 #include <humanav/calibration/optimizer.hpp>
 
 #include <ceres/ceres.h>
@@ -18,20 +19,23 @@ using robot::JointVector;
 // Jets of 8 derivatives: a chain has 15 + (4 or 5) parameters, so two or three passes.
 constexpr int kJetStride = 8;
 
-/// e_i of (2.7) for one observation; parameter blocks: intrinsics (5), camera translation (3),
+/// e_i of (2.7) for one observation, whitened by W_i^(1/2) (noise_model.hpp; the identity in
+/// the thesis' unweighted (2.6)); parameter blocks: intrinsics (5), camera translation (3),
 /// camera rotation (4, quaternion), marker (3), then one block per calibrated joint of the chain.
 struct MarkerReprojectionCost {
   const CalibrationModel* model;
   int end_effector;
   JointVector<double> joints;
   Eigen::Vector2d observed;
+  Eigen::Matrix2d whitener = Eigen::Matrix2d::Identity();
 
   template <class T>
   bool operator()(T const* const* blocks, T* residual) const {
     const auto predicted =
         predict_marker<T>(*model, end_effector, joints, blocks[0], blocks[1], blocks[2], blocks[3], blocks + 4);
-    residual[0] = T(observed.x()) - predicted.x();
-    residual[1] = T(observed.y()) - predicted.y();
+    const T ex = T(observed.x()) - predicted.x(), ey = T(observed.y()) - predicted.y();
+    residual[0] = whitener(0, 0) * ex + whitener(0, 1) * ey;
+    residual[1] = whitener(1, 0) * ex + whitener(1, 1) * ey;
     return true;
   }
 };
@@ -39,8 +43,9 @@ struct MarkerReprojectionCost {
 using MarkerCostFunction = ceres::DynamicAutoDiffCostFunction<MarkerReprojectionCost, kJetStride>;
 
 std::unique_ptr<MarkerCostFunction> make_cost(const CalibrationModel& model, int eef, const JointVector<double>& joints,
-                                              const Eigen::Vector2d& observed) {
-  auto cost = std::make_unique<MarkerCostFunction>(new MarkerReprojectionCost{&model, eef, joints, observed});
+                                              const Eigen::Vector2d& observed,
+                                              const Eigen::Matrix2d& whitener = Eigen::Matrix2d::Identity()) {
+  auto cost = std::make_unique<MarkerCostFunction>(new MarkerReprojectionCost{&model, eef, joints, observed, whitener});
   for (int size : {5, 3, 4, 3}) cost->AddParameterBlock(size);
   for (size_t k = 0; k < model.end_effectors()[eef].calibrated_joints.size(); ++k) cost->AddParameterBlock(1);
   cost->SetNumResiduals(2);
@@ -109,8 +114,8 @@ struct BuiltProblem {
 };
 
 BuiltProblem build_problem(const CalibrationModel& model, const std::vector<Observation>& observations,
-                           const std::vector<int>& used, const SolveOptions& options, const ParameterSelection& selection,
-                           ParameterBlocks& blocks) {
+                           const std::vector<Eigen::Matrix2d>& whiteners, const std::vector<int>& used,
+                           const SolveOptions& options, const ParameterSelection& selection, ParameterBlocks& blocks) {
   BuiltProblem built{std::make_unique<ceres::Problem>(), {}, nullptr};
   ceres::Problem& problem = *built.problem;
   // One kernel shared by all residuals (the problem deletes it once). (2.20) vs (2.6).
@@ -119,7 +124,7 @@ BuiltProblem build_problem(const CalibrationModel& model, const std::vector<Obse
     loss = built.huber = new ceres::LossFunctionWrapper(new ceres::HuberLoss(options.huber_scale_px), ceres::TAKE_OWNERSHIP);
   for (int i : used) {
     const Observation& o = observations[i];
-    problem.AddResidualBlock(make_cost(model, o.end_effector, o.joints, o.pixel).release(), loss,
+    problem.AddResidualBlock(make_cost(model, o.end_effector, o.joints, o.pixel, whiteners[i]).release(), loss,
                              blocks_of(blocks, model, o.end_effector));
   }
   // The camera rotation lives on SO(3): no Euler-angle singularities (unlike 2.2).
@@ -343,9 +348,48 @@ Eigen::Matrix<double, 2, Eigen::Dynamic> prediction_jacobian(const CalibrationMo
 
 namespace {
 
+/// e_i (px, unweighted) of the observations `used`.
+std::vector<Eigen::Vector2d> residuals_of(const CalibrationModel& model, const CalibrationParameters& p,
+                                          const std::vector<Observation>& observations, const std::vector<int>& used) {
+  std::vector<Eigen::Vector2d> out;
+  for (int i : used) out.push_back(observations[i].pixel - predict(model, p, observations[i].end_effector, observations[i].joints));
+  return out;
+}
+
+/// W_i^(1/2) of every observation (aligned with `observations`; identity for the unused ones and
+/// when the noise model is off), predicted at `theta` and relative to the used observations'
+/// mean variance, so that whitened residuals stay in pixels of a typical observation.
+std::vector<Eigen::Matrix2d> whiteners_of(const CalibrationModel& model, const std::vector<Observation>& observations,
+                                          const std::vector<int>& used, const CalibrationParameters& theta,
+                                          const NoiseModel& noise) {
+  std::vector<Eigen::Matrix2d> out(observations.size(), Eigen::Matrix2d::Identity());
+  if (!noise.enabled) return out;
+  std::vector<Eigen::Matrix2d> covariances;
+  for (int i : used)
+    covariances.push_back(
+        measurement_covariance(model, theta, observations[i].end_effector, observations[i].joints, noise).total());
+  const double reference = reference_variance(covariances);
+  for (size_t k = 0; k < used.size(); ++k) out[used[k]] = whitener(covariances[k], reference);
+  return out;
+}
+
+/// The residuals the solver sees, W_i^(1/2) e_i, of the observations `used`.
+std::vector<Eigen::Vector2d> whitened_residuals(const CalibrationModel& model, const CalibrationParameters& p,
+                                                const std::vector<Observation>& observations,
+                                                const std::vector<Eigen::Matrix2d>& whiteners,
+                                                const std::vector<int>& used) {
+  std::vector<Eigen::Vector2d> out;
+  for (int i : used) {
+    const Observation& o = observations[i];
+    out.push_back(whiteners[i] * (o.pixel - predict(model, p, o.end_effector, o.joints)));
+  }
+  return out;
+}
+
 /// LM on the built problem; with the adaptive Huber kernel, re-solves after moving b to the
 /// residuals' noise (SolveOptions::adapt_huber_scale). Records iterations and the final b.
-ceres::Solver::Summary solve(const CalibrationModel& model, const std::vector<Observation>& used, int num_parameters,
+ceres::Solver::Summary solve(const CalibrationModel& model, const std::vector<Observation>& observations,
+                             const std::vector<Eigen::Matrix2d>& whiteners, int num_parameters,
                              const SolveOptions& options, const camera::Intrinsics& image, BuiltProblem& built,
                              const ParameterBlocks& blocks, CalibrationResult& result) {
   constexpr int kMaxSolves = 3;
@@ -355,7 +399,9 @@ ceres::Solver::Summary solve(const CalibrationModel& model, const std::vector<Ob
     ceres::Solve(solver_options(options), built.problem.get(), &summary);
     result.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
     if (!built.huber || !options.adapt_huber_scale || solve == kMaxSolves) break;
-    const double adapted = adapted_huber_scale(residuals(model, blocks.to_parameters(image), used), num_parameters, options);
+    const double adapted = adapted_huber_scale(
+        whitened_residuals(model, blocks.to_parameters(image), observations, whiteners, result.used), num_parameters,
+        options);
     if (adapted > 0.8 * b && adapted < 1.25 * b) break;   // settled
     b = adapted;
     built.huber->Reset(new ceres::HuberLoss(b), ceres::TAKE_OWNERSHIP);
@@ -364,32 +410,55 @@ ceres::Solver::Summary solve(const CalibrationModel& model, const std::vector<Ob
   return summary;
 }
 
-/// SolveOptions::reject_outliers_sigmas: moves the gross outliers of a robust solve from
-/// result.used to result.skipped (if at least ceil(L/2) observations remain). True if any.
-bool reject_outliers(const CalibrationModel& model, const std::vector<Observation>& observations, int num_parameters,
-                     const SolveOptions& options, const CalibrationParameters& estimate, CalibrationResult& result) {
-  std::vector<Observation> used;
-  for (int i : result.used) used.push_back(observations[i]);
-  const auto e = residuals(model, estimate, used);
-  const double threshold =
-      std::max(options.reject_outliers_sigmas * inlier_sigma(e, num_parameters), options.min_reject_px);
-  std::vector<int> kept;
-  std::vector<SkippedObservation> rejected;
-  for (size_t k = 0; k < e.size(); ++k) {
-    if (e[k].norm() <= threshold) kept.push_back(result.used[k]);
-    else rejected.push_back({result.used[k], fmt::format("outlier: residual {:.1f} px > {:.2f} px after the robust solve",
-                                                         e[k].norm(), threshold)});
+/// Whether dropping observation `index` would leave fewer than ceil(L/2) observations or a
+/// chain without any (its parameters would lose every observation).
+bool may_drop(const CalibrationModel& model, const std::vector<Observation>& observations, const std::vector<int>& used,
+              int index, int num_parameters) {
+  if (static_cast<int>(used.size()) - 1 < required_observations(num_parameters)) return false;
+  const int chain = observations[index].end_effector;
+  return std::count_if(used.begin(), used.end(), [&](int i) { return observations[i].end_effector == chain; }) > 1;
+}
+
+/// Data snooping (Baarda) on the robust solve, SolveOptions::reject_outliers_sigmas: the used
+/// observation with the largest standardised residual t_i = sqrt(e_i^T (I - H_ii)^-1 e_i) /
+/// sigma, if t_i exceeds the threshold (and |e_i| > min_reject_px). e_i is whitened, H_ii the
+/// 2 x 2 block of the hat matrix J (J^T J)^-1 J^T of the estimated parameters: (I - H_ii) sigma^2
+/// is the covariance of an inlier's residual, so t_i accounts for leverage (with 60
+/// observations for 41 parameters an average residual keeps only ~2/3 of its error), and an
+/// observation without redundancy (I - H_ii ~ 0: nothing else checks it) is never tested.
+/// sigma is the inliers' noise from the MAD. -1 if none qualifies.
+int worst_outlier(const CalibrationModel& model, const std::vector<Observation>& observations,
+                  const std::vector<Eigen::Matrix2d>& whiteners, const std::vector<int>& used,
+                  const std::vector<int>& active, const SolveOptions& options, const CalibrationParameters& estimate,
+                  std::string& reason) {
+  constexpr double kMinRedundancy = 0.05;
+  const int L = static_cast<int>(active.size());
+  const auto e = whitened_residuals(model, estimate, observations, whiteners, used);
+  const double sigma = inlier_sigma(e, L);
+  Eigen::MatrixXd J(2 * used.size(), L);
+  for (size_t k = 0; k < used.size(); ++k) {
+    const Observation& o = observations[used[k]];
+    const Eigen::Matrix<double, 2, Eigen::Dynamic> full =
+        whiteners[used[k]] * prediction_jacobian(model, estimate, o.end_effector, o.joints);
+    for (int c = 0; c < L; ++c) J.block<2, 1>(2 * k, c) = full.col(active[c]);
   }
-  if (rejected.empty() || static_cast<int>(kept.size()) < required_observations(num_parameters)) return false;
-  std::vector<int> before(model.end_effectors().size(), 0), after(model.end_effectors().size(), 0);
-  for (int i : result.used) ++before[observations[i].end_effector];
-  for (int i : kept) ++after[observations[i].end_effector];
-  for (size_t c = 0; c < before.size(); ++c)
-    if (before[c] > 0 && after[c] == 0) return false;   // a chain's parameters would lose every observation
-  for (const auto& r : rejected) spdlog::info("calibration: observation {} dropped, {}", r.index, r.reason);
-  result.used = std::move(kept);
-  result.skipped.insert(result.skipped.end(), rejected.begin(), rejected.end());
-  return true;
+  const Eigen::MatrixXd N = J.transpose() * J + 1e-12 * Eigen::MatrixXd::Identity(L, L);
+  const Eigen::MatrixXd projected = J * N.ldlt().solve(J.transpose());   // hat matrix
+  int worst = -1;
+  double worst_t = options.reject_outliers_sigmas;
+  for (size_t k = 0; k < used.size(); ++k) {
+    const Eigen::Matrix2d redundancy = Eigen::Matrix2d::Identity() - projected.block<2, 2>(2 * k, 2 * k);
+    if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(redundancy).eigenvalues().minCoeff() < kMinRedundancy) continue;
+    const double t = std::sqrt(e[k].dot(redundancy.inverse() * e[k])) / sigma;
+    if (t > worst_t && e[k].norm() > options.min_reject_px && may_drop(model, observations, used, used[k], L)) {
+      worst = static_cast<int>(k);
+      worst_t = t;
+    }
+  }
+  if (worst >= 0)
+    reason = fmt::format("outlier: standardised residual {:.1f} > {:.1f} ({:.1f} px, sigma {:.2f} px) after the robust solve",
+                         worst_t, options.reject_outliers_sigmas, e[worst].norm(), sigma);
+  return worst;
 }
 
 }  // namespace
@@ -404,32 +473,37 @@ CalibrationResult calibrate(const CalibrationModel& model, const std::vector<Obs
   const int L = static_cast<int>(active.size());
   int n = static_cast<int>(result.used.size());
   if (n < required_observations(L)) throw InsufficientObservations(L, required_observations(L), n);
-
-  std::vector<Observation> used;
-  for (int i : result.used) used.push_back(observations[i]);
-  result.initial_rmse_px = rmse_px(model, initial, used);
+  result.initial_rmse_px = rms_of(residuals_of(model, initial, observations, result.used));
+  const std::vector<Eigen::Matrix2d> whiteners = whiteners_of(model, observations, result.used, initial, options.noise);
 
   ParameterBlocks blocks = ParameterBlocks::from(initial);
-  BuiltProblem built = build_problem(model, observations, result.used, options, selection, blocks);
-  ceres::Solver::Summary summary = solve(model, used, L, options, initial.intrinsics, built, blocks, result);
-  if (built.huber && options.reject_outliers_sigmas > 0 &&
-      reject_outliers(model, observations, L, options, blocks.to_parameters(initial.intrinsics), result)) {
-    used.clear();
-    for (int i : result.used) used.push_back(observations[i]);
-    built = build_problem(model, observations, result.used, options, selection, blocks);
-    summary = solve(model, used, L, options, initial.intrinsics, built, blocks, result);
-    n = static_cast<int>(result.used.size());
+  BuiltProblem built = build_problem(model, observations, whiteners, result.used, options, selection, blocks);
+  ceres::Solver::Summary summary = solve(model, observations, whiteners, L, options, initial.intrinsics, built, blocks, result);
+  // Huber bounds an outlier's pull to b but never removes it, and with few redundant
+  // observations (2n - L ~ 20) a handful of gross ones pulling with b bend theta: the Huber
+  // minimum itself moves (it is reached from the truth as well). So drop the worst one at a
+  // time while it is one (data snooping) and solve again from where theta is.
+  for (std::string reason; built.huber && options.reject_outliers_sigmas > 0;) {
+    const int k = worst_outlier(model, observations, whiteners, result.used, active, options,
+                                blocks.to_parameters(initial.intrinsics), reason);
+    if (k < 0) break;
+    spdlog::info("calibration: observation {} dropped, {}", result.used[k], reason);
+    result.skipped.push_back({result.used[k], reason});
+    result.used.erase(result.used.begin() + k);
+    built = build_problem(model, observations, whiteners, result.used, options, selection, blocks);
+    summary = solve(model, observations, whiteners, L, options, initial.intrinsics, built, blocks, result);
   }
+  n = static_cast<int>(result.used.size());
 
   result.parameters = blocks.to_parameters(initial.intrinsics);
-  result.residuals = residuals(model, result.parameters, used);
+  result.residuals = residuals_of(model, result.parameters, observations, result.used);
   result.rmse_px = rms_of(result.residuals);
   result.converged = summary.termination_type == ceres::CONVERGENCE;
   result.termination = summary.BriefReport();
   const auto all_names = model.parameter_names();
   for (int a : active) result.parameter_names.push_back(all_names[a]);
   if (options.compute_covariance && 2 * n > L) {
-    // Residual variance from the (robustified) final cost: 2 * cost = sum rho(||e_i||^2).
+    // Residual variance from the (robustified, whitened) final cost: 2 * cost = sum rho(||W^(1/2) e_i||^2).
     const double sigma2 = 2.0 * summary.final_cost / (2.0 * n - L);
     result.covariance_valid = covariance_of(*built.problem, built.estimated_blocks, blocks.camera_rotation.data(), sigma2,
                                             result.covariance);

@@ -218,7 +218,7 @@ SelectionResult select_postures(const CalibrationModel& model, const std::vector
   Measurements measurements(model, measure, available, result.skipped);
 
   // Lines 1-6: best exchanged start set at the initial theta.
-  auto jacobian = std::make_unique<PoolJacobian>(model, initial, pool, parameters);
+  auto jacobian = std::make_unique<PoolJacobian>(model, initial, pool, parameters, config.solve.noise);
   std::vector<int> set = select_at_fixed_theta(model, pool, *jacobian, config.index, initial_size, initial_size,
                                                config.restarts, config.seed, available, config.search);
   result.initial_index = SetInformation(*jacobian, set, config.search.scaling).index(config.index);
@@ -236,7 +236,8 @@ SelectionResult select_postures(const CalibrationModel& model, const std::vector
   CalibrationResult theta = calibrate(model, measurements.of(set), initial, config.solve);
   ++result.solves;
   while (static_cast<int>(set.size()) < config.target_postures) {
-    if (config.reoptimize) jacobian = std::make_unique<PoolJacobian>(model, theta.parameters, pool, parameters);
+    if (config.reoptimize)
+      jacobian = std::make_unique<PoolJacobian>(model, theta.parameters, pool, parameters, config.solve.noise);
     const int q = best_addition(config.index, SetInformation(*jacobian, set, config.search.scaling), available, config.search);
     if (q < 0) {
       spdlog::warn("calibration selection: pool exhausted at {} postures", set.size());

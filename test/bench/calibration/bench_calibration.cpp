@@ -10,6 +10,7 @@
 #include "plots.hpp"
 
 #include <humanav/calibration/camera_calibration.hpp>
+#include <humanav/calibration/noise_model.hpp>
 #include <humanav/calibration/robot_calibration.hpp>
 #include <humanav/sim/simulator.hpp>
 
@@ -151,6 +152,26 @@ std::string camera_only_json(const std::optional<cal::CameraCalibrationResult>& 
          ", \"true_kappa\": " + json_number(t.kappa) + "}";
 }
 
+/// --noise-study: one CSV row per observation with its error against the true projection
+/// (grading only) and what the noise model predicts from (view of the board, J_q J_q^T).
+void write_noise_study(const cal::CalibrationModel& model, const cal::CalibrationParameters& truth, const bench::Database& db,
+                       const std::string& path) {
+  std::ofstream out(path);
+  out << "eef,ex,ey,u,v,distance_m,cos_view,square_px,jjxx,jjxy,jjyy\n";
+  const cal::NoiseModel noise;
+  for (const auto& entry : db.entries) {
+    const cal::Observation& o = entry.observation;
+    const Eigen::Vector2d e = o.pixel - cal::predict(model, truth, o.end_effector, o.joints);
+    const cal::MarkerView view = cal::predict_marker_view(model, truth, o.end_effector, o.joints, noise.board_square_m);
+    const auto Jq = cal::reading_jacobian(model, truth, o.end_effector, o.joints);
+    const Eigen::Matrix2d jj = Jq * Jq.transpose();
+    out << o.end_effector << "," << e.x() << "," << e.y() << "," << view.pixel.x() << "," << view.pixel.y() << ","
+        << view.distance_m << "," << view.cos_view << "," << view.square_px << "," << jj(0, 0) << "," << jj(0, 1) << ","
+        << jj(1, 1) << "\n";
+  }
+  std::printf("wrote %s (%zu observations)\n", path.c_str(), db.entries.size());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -162,6 +183,7 @@ int main(int argc, char** argv) {
   double camera_hz = 4.0;   // fewer renders while moving: the rendering dominates the recording
   bool quick = false, record_only = false;
   double iid_noise_px = 0;
+  std::string noise_study;
   app.add_option("--seed", seed, "simulator seed: draws the true robot (and the pool)");
   app.add_option("--postures", record.postures, "database size, shared by the four end effectors (thesis: 3000)");
   app.add_option("--folds", cv.folds, "cross-validation folds")->check(CLI::Range(2, 20));
@@ -175,10 +197,33 @@ int main(int argc, char** argv) {
   app.add_option("--iid-noise", iid_noise_px,
                  "diagnostic: replace every measurement by the true projection plus i.i.d. Gaussian noise of this "
                  "RMS (px), to separate the selection from the detector's and encoders' posture-dependent errors");
+  app.add_option("--noise-study", noise_study,
+                 "diagnostic: write each observation's error against the true projection and its predicted view "
+                 "and reading Jacobian to this CSV, then stop");
+  bool unweighted = false;
+  app.add_flag("--unweighted", unweighted,
+               "the thesis' unweighted least squares and indices (no per-observation noise model)");
+  app.add_option("--encoder-sigma-deg", cv.noise.encoder_sigma_rad, "noise model: sigma of an encoder reading (deg)")
+      ->transform([](std::string v) { return std::to_string(std::stod(v) * M_PI / 180.0); });
+  app.add_option("--detector-sigma-px", cv.noise.detector_sigma_px,
+                 "noise model: detector sigma per axis at the reference square size (px)");
+  bool fixed_noise = false;
+  app.add_flag("--fixed-noise-model", fixed_noise,
+               "use the noise model as given (--encoder-sigma-deg, --detector-sigma-px) instead of re-estimating its "
+               "variance components per fold from the training postures");
+  bool quadratic_curves = false;
+  app.add_flag("--quadratic-curves", quadratic_curves,
+               "diagnostic: the selection curves and the all-postures reference with the quadratic loss (2.6)");
+  app.add_flag("--outliers-only", cv.outliers_only, "diagnostic: only the outlier experiment (with the O_D 60 sets)");
+  app.add_flag("--diagnose-outliers", cv.diagnose_outliers,
+               "diagnostic: per robust solve, rejections and the Huber cost at the estimate and at the truth");
   app.add_flag("--quick", quick, "skip the index comparison and the arms/legs experiment");
   auto* postures_option = app.get_option("--postures");
   CLI11_PARSE(app, argc, argv);
   cv.seed = seed;
+  cv.noise.enabled = !unweighted;
+  cv.estimate_noise = !fixed_noise;
+  if (quadratic_curves) cv.curve_loss = cal::Loss::quadratic;
   cv.compare_indices = cv.parts = !quick;
 
   sim::SimulatorOptions options;
@@ -213,6 +258,10 @@ int main(int argc, char** argv) {
               db.wall_seconds);
   for (const auto& [reason, n] : db.skipped) std::printf("  skipped %d: %s\n", n, reason.c_str());
   if (record_only) return 0;
+  if (!noise_study.empty()) {
+    write_noise_study(model, truth, db, noise_study);
+    return 0;
+  }
   if (iid_noise_px > 0) {
     std::mt19937_64 rng(seed * 7 + 3);
     std::normal_distribution<double> noise(0.0, iid_noise_px / std::sqrt(2.0));
@@ -243,6 +292,15 @@ int main(int argc, char** argv) {
               detection.rms_px, detection.mean_x_px, detection.mean_y_px, detection.kappa_equivalent, truth.intrinsics.kappa);
   std::fflush(stdout);
   const bench::CrossValidationResult r = bench::cross_validate(model, initial, truth, db, cv);
+  if (cv.outliers_only) {
+    std::printf("outliers of 60 (O_D 60 sets), Huber, validation RMSE per fold:\n");
+    for (size_t k = 0; k < r.huber.sizes.size(); ++k) {
+      std::printf("  %2d: mean %.3f px, %.2fx of 0 |", r.huber.sizes[k], r.huber.mean(k), r.huber.mean(k) / r.huber.mean(0));
+      for (double v : r.huber.samples[k]) std::printf(" %.3f", v);
+      std::printf("\n");
+    }
+    return 0;
+  }
   const ErrorSummary e60 = summarise(r.errors, &bench::FoldErrors::od_60);
   const ErrorSummary e25 = summarise(r.errors, &bench::FoldErrors::od_25);
   const ErrorSummary eall = summarise(r.errors, &bench::FoldErrors::all);
@@ -271,8 +329,21 @@ int main(int argc, char** argv) {
                 mean(r.arms_all_rmse), curve_mean(r.arms_od, 25), curve_mean(r.arms_random, 25), mean(r.legs_all_rmse),
                 curve_mean(r.legs_od, 25), curve_mean(r.legs_random, 25));
   }
+  {
+    const int i25 = r.od.index_of(25);
+    std::printf("  per fold, O_D 25 / all training:");
+    for (size_t f = 0; i25 >= 0 && f < r.od.samples[i25].size() && f < r.all_rmse.size(); ++f)
+      std::printf(" %.3f/%.3f", r.od.samples[i25][f], r.all_rmse[f]);
+    std::printf("\n");
+  }
+  if (!r.detector_sigma_px.empty())
+    std::printf("  noise model (estimated per fold, median): detector %.3f px, encoder %.4f deg\n", median(r.detector_sigma_px),
+                median(r.encoder_sigma_deg));
   std::printf("  error against the true projection: O_D 25 observations %.3f px RMS, all training %.3f px\n",
               mean(r.od_25_truth_rms_px), mean(r.training_truth_rms_px));
+  if (cv.noise.enabled)
+    std::printf("  noise model's prediction: O_D 25 observations %.3f px RMS, all training %.3f px\n",
+                mean(r.od_25_predicted_rms_px), mean(r.training_predicted_rms_px));
   std::printf("  outliers of 60:");
   for (size_t k = 0; k < r.huber.sizes.size(); ++k)
     std::printf(" %d: Huber %.3f / quadratic %.2f;", r.huber.sizes[k], r.huber.mean(k), r.quadratic.mean(k));
@@ -357,6 +428,11 @@ int main(int argc, char** argv) {
     << ",\n  \"rmse_all_training_px\": " << json_number(all) << ",\n  \"rmse_25_od_px\": " << json_number(od25)
     << ",\n  \"rmse_25_random_px\": " << json_number(random25) << ",\n  \"rmse_initial_px\": " << json_number(r.initial_rmse)
     << ",\n  \"rmse_60_od_px\": " << json_number(r.final_rmse_60)
+    << ",\n  \"noise_model\": {\"weighted\": " << (cv.noise.enabled ? "true" : "false") << ", \"estimated\": "
+    << (cv.noise.enabled && cv.estimate_noise ? "true" : "false")
+    << ", \"detector_sigma_px\": " << json_number(r.detector_sigma_px.empty() ? cv.noise.detector_sigma_px : median(r.detector_sigma_px))
+    << ", \"encoder_sigma_deg\": "
+    << json_number(r.encoder_sigma_deg.empty() ? cv.noise.encoder_sigma_rad * 180 / M_PI : median(r.encoder_sigma_deg)) << "}"
     << ",\n  \"truth_error_25_od_px\": " << json_number(mean(r.od_25_truth_rms_px))
     << ",\n  \"truth_error_training_px\": " << json_number(mean(r.training_truth_rms_px)) << ",\n  \"curves\": {\"od\": " << json_curve(r.od)
     << ", \"random\": " << json_curve(r.random);

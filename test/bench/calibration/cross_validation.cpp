@@ -53,8 +53,9 @@ std::vector<Observation> pick(const std::vector<Observation>& all, const std::ve
   return out;
 }
 
-SolveOptions solve_options(const ParameterSelection& part, Loss loss = Loss::huber) {
+SolveOptions solve_options(const NoiseModel& noise, const ParameterSelection& part, Loss loss = Loss::huber) {
   SolveOptions o;
+  o.noise = noise;
   o.parameters = part;
   o.loss = loss;
   o.compute_covariance = false;
@@ -79,14 +80,14 @@ double validated(const CalibrationModel& model, const CalibrationParameters& ini
 /// recorded ones. Returns the pool indices in the order they were added, so that its prefix of
 /// length N is the set Algorithm 1 holds at N (the growth is greedy and deterministic).
 std::vector<int> select(const CalibrationModel& model, const Split& split, const CalibrationParameters& initial,
-                        ObservabilityIndex index, int size, const ParameterSelection& part, int restarts, uint64_t seed,
-                        double* cpu_seconds = nullptr) {
+                        ObservabilityIndex index, int size, const NoiseModel& noise, const ParameterSelection& part,
+                        int restarts, uint64_t seed, double* cpu_seconds = nullptr) {
   SelectionConfig config;
   config.index = index;
   config.target_postures = size;
   config.restarts = restarts;
   config.seed = seed;
-  config.solve = solve_options(part);
+  config.solve = solve_options(noise, part);
   const double start = thread_cpu_seconds();
   const SelectionResult r = select_postures(model, split.pool, initial, config,
                                             [&](int q) { return MeasureOutcome::ok(split.training[q]); });
@@ -96,33 +97,38 @@ std::vector<int> select(const CalibrationModel& model, const Split& split, const
 
 /// The prefixes of an ordered selection, calibrated and validated: one sample per size.
 void add_prefix_curve(const CalibrationModel& model, const CalibrationParameters& initial, const Split& split,
-                      const std::vector<int>& order, const ParameterSelection& part, Curve& curve) {
+                      const std::vector<int>& order, const NoiseModel& noise, const ParameterSelection& part,
+                      Curve& curve, Loss curve_loss = Loss::huber) {
   for (size_t s = 0; s < curve.sizes.size(); ++s) {
     if (curve.sizes[s] > static_cast<int>(order.size())) continue;
     curve.add(static_cast<int>(s), validated(model, initial, pick(split.training, order, curve.sizes[s]),
-                                             split.validation, solve_options(part)));
+                                             split.validation, solve_options(noise, part, curve_loss)));
   }
 }
 
 void add_random_curve(const CalibrationModel& model, const CalibrationParameters& initial, const Split& split,
-                      const ParameterSelection& part, int repetitions, uint64_t seed, Curve& curve) {
+                      const NoiseModel& noise, const ParameterSelection& part, int repetitions, uint64_t seed,
+                      Curve& curve) {
   for (int r = 0; r < repetitions; ++r)
     for (size_t s = 0; s < curve.sizes.size(); ++s) {
       const auto chosen = select_random(static_cast<int>(split.pool.size()), curve.sizes[s], seed + 7919 * r + s);
       curve.add(static_cast<int>(s), validated(model, initial, pick(split.training, chosen, chosen.size()),
-                                               split.validation, solve_options(part)));
+                                               split.validation, solve_options(noise, part)));
     }
 }
 
 /// 2.3.2: `k` of the observations replaced by uniformly random image points.
 std::vector<Observation> corrupted(std::vector<Observation> observations, int k, const camera::Intrinsics& image,
-                                   uint64_t seed) {
+                                   uint64_t seed, std::vector<int>* replaced = nullptr) {
   std::mt19937_64 rng(seed);
   std::vector<int> order(observations.size());
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), rng);
   std::uniform_real_distribution<double> u(0.0, image.width), v(0.0, image.height);
-  for (int i = 0; i < k && i < static_cast<int>(order.size()); ++i) observations[order[i]].pixel = {u(rng), v(rng)};
+  for (int i = 0; i < k && i < static_cast<int>(order.size()); ++i) {
+    observations[order[i]].pixel = {u(rng), v(rng)};
+    if (replaced) replaced->push_back(order[i]);
+  }
   return observations;
 }
 
@@ -132,6 +138,76 @@ double truth_rms_px(const CalibrationModel& model, const CalibrationParameters& 
   double squared = 0;
   for (const auto& o : observations) squared += (o.pixel - predict(model, truth, o.end_effector, o.joints)).squaredNorm();
   return std::sqrt(squared / std::max<size_t>(observations.size(), 1));
+}
+
+/// --diagnose-outliers: what a robust solve of a corrupted set did. Rejections against the
+/// replaced observations, the Huber cost (final b, whitened as the solve) at the estimate and at
+/// the truth, and a solve from the truth: a lower cost at the truth means a local minimum.
+void diagnose_robust_solve(const CalibrationModel& model, const CalibrationParameters& initial,
+                           const CalibrationParameters& truth, const std::vector<Observation>& noisy,
+                           const std::vector<int>& replaced, const std::vector<Observation>& validation,
+                           const SolveOptions& options, int fold, int k) {
+  const CalibrationResult fit = calibrate(model, noisy, initial, options);
+  const CalibrationResult from_truth = calibrate(model, noisy, truth, options);
+  int true_rejections = 0, false_rejections = 0;
+  for (const auto& s : fit.skipped)
+    (std::find(replaced.begin(), replaced.end(), s.index) != replaced.end() ? true_rejections : false_rejections)++;
+  std::vector<int> all(noisy.size());
+  std::iota(all.begin(), all.end(), 0);
+  std::vector<Eigen::Matrix2d> covariances;
+  for (const auto& ob : noisy)
+    covariances.push_back(measurement_covariance(model, initial, ob.end_effector, ob.joints, options.noise).total());
+  const double reference = reference_variance(covariances);
+  auto huber_cost = [&](const CalibrationParameters& p, double b) {
+    double cost = 0;
+    for (size_t i = 0; i < noisy.size(); ++i) {
+      const Eigen::Vector2d e = (options.noise.enabled ? whitener(covariances[i], reference) : Eigen::Matrix2d::Identity()) *
+                                (noisy[i].pixel - predict(model, p, noisy[i].end_effector, noisy[i].joints));
+      cost += e.norm() <= b ? e.squaredNorm() : 2 * b * e.norm() - b * b;
+    }
+    return cost;
+  };
+  for (int stage = 0; stage < 3; ++stage) {
+    SolveOptions staged = options;
+    staged.reject_outliers_sigmas = 0;
+    staged.adapt_huber_scale = stage == 2;
+    const CalibrationParameters& start = stage == 1 ? truth : initial;
+    const CalibrationResult f = calibrate(model, noisy, start, staged);
+    std::vector<double> replaced_residuals, worst_inliers;
+    const auto e = residuals(model, f.parameters, noisy);
+    for (size_t i = 0; i < noisy.size(); ++i)
+      (std::find(replaced.begin(), replaced.end(), static_cast<int>(i)) != replaced.end() ? replaced_residuals
+                                                                                          : worst_inliers)
+          .push_back(e[i].norm());
+    std::sort(replaced_residuals.begin(), replaced_residuals.end());
+    std::sort(worst_inliers.rbegin(), worst_inliers.rend());
+    std::fprintf(stderr, "[diagnose]   %s: validation %.3f px, b %.2f, Huber cost (b = 1) %.1f; smallest replaced residuals",
+                 stage == 0 ? "b = 1 fixed, no rejection" : stage == 1 ? "same from the truth" : "adaptive b, no rejection",
+                 rmse_px(model, f.parameters, validation), f.huber_scale_px, huber_cost(f.parameters, 1.0));
+    for (size_t i = 0; i < std::min<size_t>(3, replaced_residuals.size()); ++i) std::fprintf(stderr, " %.1f", replaced_residuals[i]);
+    std::fprintf(stderr, "; largest inlier residuals");
+    for (size_t i = 0; i < std::min<size_t>(3, worst_inliers.size()); ++i) std::fprintf(stderr, " %.2f", worst_inliers[i]);
+    std::fprintf(stderr, "\n");
+  }
+  std::fprintf(stderr,
+               "[diagnose] fold %d, %d of %zu replaced: validation %.3f px (from the truth %.3f px), rejected %d "
+               "replaced + %d others, b %.3f px, %d iterations, %s\n"
+               "[diagnose]   Huber cost with b = 1 px: estimate %.1f, truth %.1f, from the truth %.1f; with b = %.3f: "
+               "%.1f / %.1f / %.1f\n",
+               fold + 1, k, noisy.size(), rmse_px(model, fit.parameters, validation),
+               rmse_px(model, from_truth.parameters, validation), true_rejections, false_rejections, fit.huber_scale_px,
+               fit.iterations, fit.termination.c_str(), huber_cost(fit.parameters, 1.0), huber_cost(truth, 1.0),
+               huber_cost(from_truth.parameters, 1.0), fit.huber_scale_px, huber_cost(fit.parameters, fit.huber_scale_px),
+               huber_cost(truth, fit.huber_scale_px), huber_cost(from_truth.parameters, fit.huber_scale_px));
+}
+
+/// sqrt(mean tr Sigma_i) of the noise model over the observations (what it expects of them).
+double predicted_rms_px(const CalibrationModel& model, const CalibrationParameters& theta,
+                        const std::vector<Observation>& observations, const NoiseModel& noise) {
+  if (!noise.enabled) return std::nan("");
+  double sum = 0;
+  for (const auto& o : observations) sum += measurement_covariance(model, theta, o.end_effector, o.joints, noise).total().trace();
+  return std::sqrt(sum / std::max<size_t>(observations.size(), 1));
 }
 
 void log(const CrossValidationOptions& o, const char* what, int fold, double seconds) {
@@ -233,9 +309,42 @@ CrossValidationResult cross_validate(const CalibrationModel& model, const Calibr
     r.training_sizes.push_back(static_cast<int>(split.training.size()));
     FoldErrors errors;
 
+    // The noise model of this fold: the prior's variance components re-estimated by maximum
+    // likelihood from a calibration on all training postures (the recorded database).
+    NoiseModel noise = o.noise;
+    if (o.estimate_noise && noise.enabled) {
+      const CalibrationResult fit = calibrate(model, split.training, initial, solve_options(noise, whole));
+      std::vector<int> eefs;
+      std::vector<robot::JointVector<double>> joints;
+      for (int i : fit.used) eefs.push_back(split.training[i].end_effector), joints.push_back(split.training[i].joints);
+      noise = estimate_noise_model(model, fit.parameters, eefs, joints, fit.residuals, fit.num_parameters(), noise);
+      r.detector_sigma_px.push_back(noise.detector_sigma_px);
+      r.encoder_sigma_deg.push_back(noise.encoder_sigma_rad * 180.0 / M_PI);
+      if (o.progress)
+        std::fprintf(stderr, "[bench calibration] fold %d: noise model detector %.3f px, encoder %.4f deg\n", f + 1,
+                     noise.detector_sigma_px, noise.encoder_sigma_rad * 180.0 / M_PI);
+    }
+
     // Everything: the reference of the 1.5x target.
     CalibrationParameters estimate;
-    r.all_rmse.push_back(validated(model, initial, split.training, split.validation, solve_options(whole), &estimate));
+    if (o.outliers_only) {   // diagnostic: only the O_D 60 set and the outlier experiment
+      const auto od_60 = pick(split.training, select(model, split, initial, ObservabilityIndex::D, 60, noise, whole,
+                                                     o.restarts, seed), 60);
+      for (size_t k = 0; k < o.corrupted.size(); ++k) {
+        std::vector<int> replaced;
+        const auto noisy = corrupted(od_60, o.corrupted[k], initial.intrinsics, seed + 31 * k, &replaced);
+        if (o.diagnose_outliers && o.corrupted[k] > 0)
+          diagnose_robust_solve(model, initial, truth, noisy, replaced, split.validation,
+                                solve_options(noise, whole, Loss::huber), f, o.corrupted[k]);
+        r.huber.add(static_cast<int>(k),
+                    validated(model, initial, noisy, split.validation, solve_options(noise, whole, Loss::huber)));
+        r.quadratic.add(static_cast<int>(k), std::nan(""));
+      }
+      log(o, "outliers only", f, elapsed());
+      continue;
+    }
+    r.all_rmse.push_back(
+        validated(model, initial, split.training, split.validation, solve_options(noise, whole, o.curve_loss), &estimate));
     errors.all = parameter_errors(model, estimate, truth);
     log(o, "all training postures", f, elapsed());
 
@@ -245,27 +354,29 @@ CrossValidationResult cross_validate(const CalibrationModel& model, const Calibr
     for (size_t i = 0; i < r.indices.size(); ++i) {
       if (i > 0 && !o.compare_indices) break;
       const auto index = *parse_observability_index(r.indices[i].name.substr(2, r.indices[i].name.find('-') - 2));
-      const auto chosen = select(model, split, initial, index, largest, whole, o.restarts, seed);
-      add_prefix_curve(model, initial, split, chosen, whole, r.indices[i]);
+      const auto chosen = select(model, split, initial, index, largest, noise, whole, o.restarts, seed);
+      add_prefix_curve(model, initial, split, chosen, noise, whole, r.indices[i], o.curve_loss);
       if (i == 0) od_order = chosen;
       log(o, r.indices[i].name.c_str(), f, elapsed());
     }
-    add_random_curve(model, initial, split, whole, o.random_repetitions, seed, r.random);
+    add_random_curve(model, initial, split, noise, whole, o.random_repetitions, seed, r.random);
     log(o, "random", f, elapsed());
 
     // Parameter errors and the timing targets with the O_D sets.
     double cpu = 0;
-    select(model, split, initial, ObservabilityIndex::D, 25, whole, o.restarts, seed, &cpu);
+    select(model, split, initial, ObservabilityIndex::D, 25, noise, whole, o.restarts, seed, &cpu);
     r.select_25_cpu_s.push_back(cpu);
-    validated(model, initial, pick(split.training, od_order, 25), split.validation, solve_options(whole), &estimate);
+    validated(model, initial, pick(split.training, od_order, 25), split.validation, solve_options(noise, whole), &estimate);
     errors.od_25 = parameter_errors(model, estimate, truth);
     r.od_25_truth_rms_px.push_back(truth_rms_px(model, truth, pick(split.training, od_order, 25)));
     r.training_truth_rms_px.push_back(truth_rms_px(model, truth, split.training));
+    r.od_25_predicted_rms_px.push_back(predicted_rms_px(model, estimate, pick(split.training, od_order, 25), noise));
+    r.training_predicted_rms_px.push_back(predicted_rms_px(model, estimate, split.training, noise));
     const auto od_60 = pick(split.training, od_order, 60);
     cpu = thread_cpu_seconds();
-    const CalibrationResult fit_60 = calibrate(model, od_60, initial, solve_options(whole));
+    const CalibrationResult fit_60 = calibrate(model, od_60, initial, solve_options(noise, whole));
     r.solve_60_cpu_s.push_back(thread_cpu_seconds() - cpu);
-    SolveOptions with_covariance = solve_options(whole);
+    SolveOptions with_covariance = solve_options(noise, whole);
     with_covariance.compute_covariance = true;
     const CalibrationResult fit_60_covariance = calibrate(model, od_60, initial, with_covariance);
     errors.od_60_kappa_sd = fit_60_covariance.stddev("kappa");
@@ -287,10 +398,14 @@ CrossValidationResult cross_validate(const CalibrationModel& model, const Calibr
 
     // Fig. 2.6: k of the 60 O_D-selected measurements corrupted.
     for (size_t k = 0; k < o.corrupted.size(); ++k) {
-      const auto noisy = corrupted(od_60, o.corrupted[k], initial.intrinsics, seed + 31 * k);
-      r.huber.add(static_cast<int>(k), validated(model, initial, noisy, split.validation, solve_options(whole, Loss::huber)));
+      std::vector<int> replaced;
+      const auto noisy = corrupted(od_60, o.corrupted[k], initial.intrinsics, seed + 31 * k, &replaced);
+      if (o.diagnose_outliers && o.corrupted[k] > 0)
+        diagnose_robust_solve(model, initial, truth, noisy, replaced, split.validation,
+                              solve_options(noise, whole, Loss::huber), f, o.corrupted[k]);
+      r.huber.add(static_cast<int>(k), validated(model, initial, noisy, split.validation, solve_options(noise, whole, Loss::huber)));
       r.quadratic.add(static_cast<int>(k),
-                      validated(model, initial, noisy, split.validation, solve_options(whole, Loss::quadratic)));
+                      validated(model, initial, noisy, split.validation, solve_options(noise, whole, Loss::quadratic)));
     }
     log(o, "outliers", f, elapsed());
 
@@ -299,12 +414,12 @@ CrossValidationResult cross_validate(const CalibrationModel& model, const Calibr
       for (auto [part, od, random, all] : {std::tuple{&arms, &r.arms_od, &r.arms_random, &r.arms_all_rmse},
                                            std::tuple{&legs, &r.legs_od, &r.legs_random, &r.legs_all_rmse}}) {
         const Split s = split_of(db, fold_of, f, *part, model);
-        all->push_back(validated(model, initial, s.training, s.validation, solve_options(*part)));
+        all->push_back(validated(model, initial, s.training, s.validation, solve_options(noise, *part)));
         const int part_largest = *std::max_element(o.part_sizes.begin(), o.part_sizes.end());
         add_prefix_curve(model, initial, s,
-                         select(model, s, initial, ObservabilityIndex::D, part_largest, *part, o.restarts, seed), *part,
-                         *od);
-        add_random_curve(model, initial, s, *part, o.random_repetitions, seed, *random);
+                         select(model, s, initial, ObservabilityIndex::D, part_largest, noise, *part, o.restarts, seed),
+                         noise, *part, *od);
+        add_random_curve(model, initial, s, noise, *part, o.random_repetitions, seed, *random);
       }
       log(o, "arms and legs", f, elapsed());
     }

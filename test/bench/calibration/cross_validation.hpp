@@ -47,7 +47,16 @@ struct CrossValidationOptions {
   std::vector<int> corrupted{0, 2, 4, 6, 8, 10};                  // of 60 (0-16.7 %)
   bool compare_indices = true;
   bool parts = true;
-  int restarts = 30;   // T of Algorithm 1 (node default 10; cheap on a pool of a few hundred)
+  /// Measurement noise model of every solve and selection (off: the thesis' unweighted (2.6)).
+  NoiseModel noise;
+  /// Per fold, re-estimate the noise model's variance components from a calibration on all
+  /// training postures (estimate_noise_model); `noise` is then the prior.
+  bool estimate_noise = true;
+  int restarts = 60;   // T of Algorithm 1: the best start set stops changing by ~60 (100 gives the same)
+  /// Diagnostics: only the outlier experiment (no curves), and a report per robust solve.
+  bool outliers_only = false;
+  Loss curve_loss = Loss::huber;   // of the O_x curves and the all-postures reference
+  bool diagnose_outliers = false;   // T of Algorithm 1 (node default 10; cheap on a pool of a few hundred)
   uint64_t seed = 1;
   bool progress = true;
 };
@@ -67,6 +76,8 @@ struct CrossValidationResult {
   /// Detector + encoder error (against the true projection) of the 25 O_D-selected and of all
   /// training observations, per fold: whether the selection favours noisier observations.
   std::vector<double> od_25_truth_rms_px, training_truth_rms_px;
+  std::vector<double> od_25_predicted_rms_px, training_predicted_rms_px;   // by the noise model
+  std::vector<double> detector_sigma_px, encoder_sigma_deg;   // estimated noise model per fold
   double initial_rmse = 0;           // nominal model on all validation postures
   double final_rmse_60 = 0;          // O_D 60 on validation, all folds pooled
 };

@@ -27,9 +27,10 @@ struct ParameterBlocks {
 
 /// Pixel of end effector `eef`'s marker for joint readings q_hat (all robot variables).
 /// `chain_offsets[k]` is the offset of the k-th calibrated joint of that chain (chain order,
-/// EndEffector::calibrated_joints).
-template <class S>
-Eigen::Matrix<S, 2, 1> predict_marker(const CalibrationModel& model, int eef, const robot::JointVector<double>& q_hat,
+/// EndEffector::calibrated_joints). The readings may be of the scalar S as well (R = S): that
+/// differentiates the prediction with respect to the encoder readings (noise_model.hpp).
+template <class S, class R = double>
+Eigen::Matrix<S, 2, 1> predict_marker(const CalibrationModel& model, int eef, const robot::JointVector<R>& q_hat,
                                       const S* intrinsics, const S* camera_translation, const S* camera_rotation,
                                       const S* marker, const S* const* chain_offsets) {
   using Vector3S = Eigen::Matrix<S, 3, 1>;

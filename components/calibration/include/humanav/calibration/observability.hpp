@@ -22,6 +22,7 @@
 // See docs/calibration.md for the derivation and the comparison.
 
 #include <humanav/calibration/calibration_model.hpp>
+#include <humanav/calibration/noise_model.hpp>
 #include <humanav/calibration/pool.hpp>
 
 #include <Eigen/Core>
@@ -45,10 +46,14 @@ std::optional<ObservabilityIndex> parse_observability_index(const std::string& n
 /// The Jacobian blocks J_i of every pool posture at a linearisation point theta (2.13),
 /// restricted to the estimated parameters, with the pool's column scaling (2.28) applied
 /// (unit RMS per posture in every column; also what keeps H well conditioned).
+/// With the noise model enabled each block is whitened first, W_i^(1/2) J_i (noise_model.hpp):
+/// the indices (2.22-2.27) rank designs by the covariance of theta, sigma^2 (J^T J)^-1, which
+/// holds only for i.i.d. residuals; for the whitened ones it does, H = sum J_i^T W_i J_i is the
+/// information matrix of the weighted least squares the optimizer solves. Off: (2.28) as printed.
 class PoolJacobian {
  public:
   PoolJacobian(const CalibrationModel& model, const CalibrationParameters& theta, const std::vector<Posture>& pool,
-               const ParameterSelection& selection = {});
+               const ParameterSelection& selection = {}, const NoiseModel& noise = {});
   /// From stacked 2-row blocks (tests, other measurement models).
   explicit PoolJacobian(Eigen::MatrixXd stacked_rows);
 

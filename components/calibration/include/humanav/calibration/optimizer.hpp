@@ -4,6 +4,7 @@
 // Levenberg-Marquardt, and the Huber kernel (2.20/2.21) or the plain quadratic loss (2.6).
 
 #include <humanav/calibration/calibration_model.hpp>
+#include <humanav/calibration/noise_model.hpp>
 
 #include <Eigen/Core>
 
@@ -43,15 +44,21 @@ struct SolveOptions {
   bool adapt_huber_scale = true;
   double min_huber_scale_px = 0.25;
   double max_huber_scale_px = 10.0;
-  /// Huber only: after the robust solve, observations whose residual exceeds
-  /// max(reject_outliers_sigmas x sigma, min_reject_px) (sigma: the inliers' per-axis noise from
-  /// the MAD, as above) are dropped as false detections and theta is solved once more without
-  /// them. Huber bounds an outlier's pull to b but never removes it; 10 of 60 random pixels
-  /// each pulling with b still bias theta by about the noise (1.35x the clean validation RMSE in
-  /// the simulator benchmark, docs/calibration.md). 8 sigma: a Gaussian inlier never gets there.
-  /// 0: off, exactly (2.20)/(2.21).
+  /// Huber only: data snooping (Baarda) after the robust solve. The observation with the
+  /// largest standardised residual t_i = sqrt(e_i^T (I - H_ii)^-1 e_i) / sigma (whitened e_i,
+  /// H_ii its block of the hat matrix, sigma the inliers' noise from the MAD) is dropped if t_i >
+  /// reject_outliers_sigmas and |e_i| > min_reject_px, theta is solved again, and so on. Huber
+  /// bounds an outlier's pull to b but never removes it: with few redundant equations a handful
+  /// of gross ones bend theta, and the Huber minimum itself is then wrong (docs/calibration.md).
+  /// One at a time because a bent fit's largest residual is an outlier while the inliers it bent
+  /// come back. 8: a Gaussian inlier never gets there. 0: off, exactly (2.20)/(2.21).
   double reject_outliers_sigmas = 8.0;
   double min_reject_px = 1.0;
+  /// Weighted least squares: each residual whitened by its predicted covariance (detector +
+  /// encoder readings through J_q, noise_model.hpp), evaluated at the initial theta. Huber's b,
+  /// the MAD and the rejection threshold then apply to the whitened residuals, which are in
+  /// pixels of an average observation. `noise.enabled = false`: the thesis' unweighted (2.6).
+  NoiseModel noise;
   ParameterSelection parameters;   // what is estimated (e.g. arms only); the rest stays fixed
   int max_iterations = 100;
   bool compute_covariance = true;
