@@ -2,6 +2,8 @@
 #include <humanav/footstep_planner/planner.hpp>
 #include <humanav/sim/walking_limits.hpp>
 
+#include "world_heightmap.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -158,12 +160,17 @@ TEST(Heuristic, NeitherHeuristicOverestimatesOnSmallMaps) {
     ASSERT_TRUE(opt.ok()) << opt.reason;
     const PlannerOptions o;
     const DijkstraHeuristic dijkstra(map, goal.x, goal.y, o.goal_position_tolerance, params);
+    const FootstepPlanner planner(set, ihms(), o);
+    const DijkstraHeuristic body(map, goal.x, goal.y, o.goal_position_tolerance, params, o.dijkstra_cell, &planner.body_core());
     double remaining = opt.cost;
     auto check = [&](const FootState& s) {
       const Pose2 c = FootstepPlanner::centre_of(s);
       const double euclid = std::max(0.0, std::hypot(c.x - goal.x, c.y - goal.y) - o.goal_position_tolerance) / params.v_max;
       EXPECT_LE(euclid, remaining + 1e-9);
       EXPECT_LE(dijkstra.distance(c.x, c.y) / params.v_max, remaining + 1e-9) << "trial " << trial;
+      if (s.context != Context::t_posture) {
+        EXPECT_LE(body.distance(c.x, c.y, c.theta) / params.v_max, remaining + 1e-9) << "trial " << trial;
+      }
       ++checked;
     };
     const auto& first = opt.transitions.front().from;
@@ -372,4 +379,44 @@ TEST(Planner, TabulatedLandingsAgreeWithSnappingFromScratch) {
   }
   EXPECT_GT(total, 1000);
   EXPECT_EQ(same, total);
+}
+
+// The clutter course's narrow passage (components/sim/worlds/clutter_course.yaml, x 4.4-4.7): at
+// arm height too narrow for the Nao facing forward, so a plan through it turns sideways (thesis
+// 5.5.4). The heightmap is the world rasterised at 4 mm (the arm boxes make the 2.5D map 0.40 m
+// high beside a slot). In a 0.22 m slot (the world's first design) no action is collision-free
+// even sideways (the IHMs of a sideways step reach ~11 cm ahead of and behind the centre, plus the
+// 8 mm margin); the planner needs ~0.26 m (docs/footstep_planning.md), which the world now has. The
+// plan is tested on the passage widened to 0.28 m (found faster), the body-aware heuristic on the
+// world's own passage.
+TEST(Heuristic, BodyAwareDijkstraBlocksFacingForwardInTheNarrowPassage) {
+  const TerrainMap map = worlds::clutter_passage_map(0.22);
+  const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
+  const PlannerOptions o;
+  const DijkstraHeuristic h(map, 5.1, 1.0, o.goal_position_tolerance, planner.heuristic_params(), o.dijkstra_cell, &planner.body_core());
+  EXPECT_TRUE(std::isinf(h.distance(4.55, 1.0, 0.0)));          // the arms do not fit
+  EXPECT_TRUE(std::isfinite(h.distance(4.55, 1.0, M_PI / 2)));  // sideways they might
+  EXPECT_TRUE(std::isfinite(h.distance(4.2, 1.0, 0.0)));        // in front of it: free
+  EXPECT_GT(h.blocked_headings(), 0u);
+  // facing forward in front of the passage costs at least the way in sideways
+  EXPECT_GE(h.distance(4.3, 1.0, 0.0), h.distance(4.3, 1.0, M_PI / 2) - 1e-9);
+}
+
+TEST(Planner, TurnsSidewaysThroughTheClutterCoursePassage) {
+  const TerrainMap map = worlds::clutter_passage_map(0.28);
+  PlannerOptions o;
+  o.time_limit = 30;   // generous: a test, not a benchmark (bench_footsteps --passage times it)
+  o.cpu_time_limit = true;
+  o.stop_after_first = true;
+  const FootstepPlanner planner(ActionSet::nao(), ihms(), o);
+  const auto r = planner.plan(map, {3.8, 1.0, 0}, {5.1, 1.0, 0});
+  ASSERT_TRUE(r.ok()) << r.reason;
+  int inside = 0;
+  for (const auto& s : r.steps())
+    if (s.pose.x > 4.42 && s.pose.x < 4.68) {
+      ++inside;
+      EXPECT_LT(std::abs(std::cos(s.pose.theta)), 0.5) << "a sole in the passage facing along it at x " << s.pose.x;
+    }
+  EXPECT_GT(inside, 0);
+  EXPECT_FALSE(planner.check_plan(map, r).has_value());   // and the plan replays on the map
 }

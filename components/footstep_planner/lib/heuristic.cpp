@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <queue>
 
 namespace humanav::footstep_planner {
@@ -64,8 +65,81 @@ HeuristicParams HeuristicParams::for_actions(const ActionSet& set) {
   return p;
 }
 
+double BodyCore::radius() const {
+  double r = 0;
+  for (const auto& foot : actions)
+    for (const auto& ihm : foot)
+      for (const auto& p : ihm) r = std::max(r, std::hypot(double(p.x), double(p.y)));
+  return r;
+}
+
+float BodyCore::min_z() const {
+  float z = std::numeric_limits<float>::infinity();
+  for (const auto& foot : actions)
+    for (const auto& ihm : foot)
+      for (const auto& p : ihm) z = std::min(z, p.z);
+  return z;
+}
+
+BodyCore BodyCore::from(const IhmSet& ihms, const ActionSet& actions, double flatness, double spacing, double min_height) {
+  BodyCore core;
+  core.flatness = flatness;
+  constexpr double kHalfSeparation = 0.0475;
+  for (const auto& [key, ihm] : ihms.all()) {
+    if (key.context == Context::t_posture || key.action < 0 || key.action >= static_cast<int>(actions.size())) continue;
+    if (is_macro(actions[key.action].kind)) continue;
+    // per 2 cm cell the lowest IHM cell at least min_height above the sole (exact positions)
+    std::map<std::pair<int, int>, InverseHeightmap::Cell> lowest;
+    for (const auto& c : ihm.cells) {
+      if (c.min_z < min_height) continue;
+      const auto k = std::make_pair(static_cast<int>(std::floor(c.x / spacing)), static_cast<int>(std::floor(c.y / spacing)));
+      auto it = lowest.find(k);
+      if (it == lowest.end() || c.min_z < it->second.min_z) lowest[k] = c;
+    }
+    std::vector<Point> right, left;
+    for (const auto& [k, c] : lowest) {
+      right.push_back({c.x, static_cast<float>(c.y - kHalfSeparation), c.min_z});   // right stance: centre to the left
+      left.push_back({c.x, static_cast<float>(kHalfSeparation - c.y), c.min_z});    // mirrored
+    }
+    // lowest first: most likely to meet an obstacle
+    auto by_z = [](const Point& a, const Point& b) { return a.z < b.z; };
+    std::sort(right.begin(), right.end(), by_z);
+    std::sort(left.begin(), left.end(), by_z);
+    core.actions[0].push_back(std::move(right));
+    core.actions[1].push_back(std::move(left));
+  }
+  return core;
+}
+
+namespace {
+
+// Separable min / max filter over a (2w + 1)^2 window of a row-major grid.
+std::vector<float> window_filter(const std::vector<float>& in, int nx, int ny, int w, bool take_max) {
+  auto better = [&](float a, float b) { return take_max ? std::max(a, b) : std::min(a, b); };
+  std::vector<float> rows(in.size()), out(in.size());
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      float v = in[static_cast<size_t>(y) * nx + x];
+      for (int k = std::max(0, x - w); k <= std::min(nx - 1, x + w); ++k) v = better(v, in[static_cast<size_t>(y) * nx + k]);
+      rows[static_cast<size_t>(y) * nx + x] = v;
+    }
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      float v = rows[static_cast<size_t>(y) * nx + x];
+      for (int k = std::max(0, y - w); k <= std::min(ny - 1, y + w); ++k) v = better(v, rows[static_cast<size_t>(k) * nx + x]);
+      out[static_cast<size_t>(y) * nx + x] = v;
+    }
+  return out;
+}
+
+}  // namespace
+
 DijkstraHeuristic::DijkstraHeuristic(const TerrainMap& map, double goal_x, double goal_y, double tolerance,
                                      const HeuristicParams& params, double cell)
+    : DijkstraHeuristic(map, goal_x, goal_y, tolerance, params, cell, nullptr) {}
+
+DijkstraHeuristic::DijkstraHeuristic(const TerrainMap& map, double goal_x, double goal_y, double tolerance,
+                                     const HeuristicParams& params, double cell, const BodyCore* core, int heading_bins)
     : cell_(cell), origin_x_(map.origin_x), origin_y_(map.origin_y) {
   nx_ = static_cast<int>(std::ceil(map.width * map.resolution / cell));
   ny_ = static_cast<int>(std::ceil(map.height * map.resolution / cell));
@@ -116,6 +190,182 @@ DijkstraHeuristic::DijkstraHeuristic(const TerrainMap& map, double goal_x, doubl
         }
       }
   }
+  if (core && !core->empty() && heading_bins > 0 && heading_bins <= 64) {
+    bins_ = heading_bins;
+    compute_blocked(map, top, *core, goal_x, goal_y, tolerance);
+    search_intervals(top, params, goal_x, goal_y, tolerance);
+  }
+}
+
+// A (cell, heading bin) is blocked when for EVERY centre pose in it (anywhere in the cell, any
+// heading in the bin) some core point q meets terrain h >= z_s + z_q. z_s is bounded from above
+// without knowing the state: its stance footprint is flat (relief <= flatness, 5.3.2), so z_s is
+// at most the height of any cell certainly under it plus the flatness - the cells around the
+// footprint centre of either foot. The terrain bound is the minimum over every map cell the core
+// point can fall into (a window of 2 cm cells). Unknown cells are free: they never block, and an
+// unknown cell near a footprint centre leaves z_s unbounded.
+void DijkstraHeuristic::compute_blocked(const TerrainMap& map, const std::vector<float>& top, const BodyCore& core,
+                                        double goal_x, double goal_y, double tolerance) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const size_t n = static_cast<size_t>(nx_) * ny_;
+  blocked_.assign(n, 0);
+  std::vector<float> low(n, inf);        // lowest known height per cell; -inf when a cell is unknown
+  for (int iy = 0; iy < map.height; ++iy)
+    for (int ix = 0; ix < map.width; ++ix) {
+      const float h = map.at(ix, iy);
+      const int cx = std::min(nx_ - 1, static_cast<int>(ix * map.resolution / cell_));
+      const int cy = std::min(ny_ - 1, static_cast<int>(iy * map.resolution / cell_));
+      float& l = low[static_cast<size_t>(cy) * nx_ + cx];
+      l = std::isnan(h) ? -inf : std::min(l, h);
+    }
+  std::vector<float> high(n), known_top(n);
+  for (size_t i = 0; i < n; ++i) {
+    high[i] = std::isinf(low[i]) && low[i] < 0 ? inf : top[i];       // for z_s bounds: unknown = unbounded
+    known_top[i] = std::isnan(top[i]) ? -inf : top[i];                // for what may block: unknown never
+  }
+  const double half_bin = M_PI / bins_;
+  const double position = M_SQRT1_2 * cell_;   // the centre anywhere in its cell
+  const double map_cell = 0.006;               // the map cell an IHM cell centre falls into
+  const double r_core = core.radius();
+  // window (in cells) around a point at distance r from the centre that holds every map cell it
+  // can fall into for a centre pose in the node
+  auto window_of = [&](double r) { return static_cast<int>(std::ceil((position + r * half_bin + map_cell) / cell_)); };
+  const int max_w = window_of(r_core);
+  std::vector<std::vector<float>> lowest(max_w + 1);
+  for (int w = 1; w <= max_w; ++w) lowest[w] = window_filter(low, nx_, ny_, w, false);
+  // z_s bound: the footprint centre of the stance foot moves <= position + 5 cm x half_bin
+  // within the node; 2 cells around its cell cover that and the map cell.
+  const std::vector<float> stance_top = window_filter(high, nx_, ny_, 2, true);
+  // quick rejection: nothing near the cell is high enough above the ground around the centre
+  const std::vector<float> near_top = window_filter(known_top, nx_, ny_, static_cast<int>(std::ceil(r_core / cell_)) + max_w, true);
+  const std::vector<float> ground = window_filter(low, nx_, ny_, static_cast<int>(std::ceil(0.12 / cell_)), false);
+  const float core_min = core.min_z();
+  // points with their windows, per foot and IHM
+  struct Placed {
+    float x, y, z;
+    int w;
+  };
+  std::array<std::vector<std::vector<Placed>>, 2> sets;
+  for (int f = 0; f < 2; ++f)
+    for (const auto& ihm : core.actions[f]) {
+      std::vector<Placed> v;
+      for (const auto& p : ihm) v.push_back({p.x, p.y, p.z, window_of(std::hypot(double(p.x), double(p.y)))});
+      sets[f].push_back(std::move(v));
+    }
+  std::vector<double> cos_b(bins_), sin_b(bins_);
+  for (int b = 0; b < bins_; ++b) {
+    const double t = -M_PI + (b + 0.5) * 2 * half_bin;
+    cos_b[b] = std::cos(t), sin_b[b] = std::sin(t);
+  }
+  auto cell_of = [&](double x, double y, int& cx, int& cy) {
+    cx = static_cast<int>(std::floor((x - origin_x_) / cell_)), cy = static_cast<int>(std::floor((y - origin_y_) / cell_));
+    return cx >= 0 && cy >= 0 && cx < nx_ && cy < ny_;
+  };
+  for (int cy = 0; cy < ny_; ++cy)
+    for (int cx = 0; cx < nx_; ++cx) {
+      const size_t i = static_cast<size_t>(cy) * nx_ + cx;
+      const double x = origin_x_ + (cx + 0.5) * cell_, y = origin_y_ + (cy + 0.5) * cell_;
+      if (std::hypot(x - goal_x, y - goal_y) <= tolerance + cell_) continue;   // goal states need not expand
+      // z_s >= ground (the lowest cell within 12 cm: both footprints lie within it)
+      if (!(near_top[i] >= ground[i] + core_min)) continue;
+      uint64_t mask = 0;
+      for (int b = 0; b < bins_; ++b) {
+        const double c = cos_b[b], s = sin_b[b];
+        auto collides = [&](const std::vector<Placed>& points, float z_s) {
+          for (const auto& p : points) {
+            int ix, iy;
+            if (!cell_of(x + c * p.x - s * p.y, y + s * p.x + c * p.y, ix, iy)) continue;
+            if (lowest[p.w][static_cast<size_t>(iy) * nx_ + ix] >= z_s + p.z) return true;
+          }
+          return false;
+        };
+        bool blocked = true;
+        for (int f = 0; f < 2 && blocked; ++f) {
+          // the footprint centre of this stance foot: 2 cm ahead of the sole, 4.75 cm beside the centre
+          const double fx = 0.02, fy = f == 0 ? -0.0475 : 0.0475;
+          int ix, iy;
+          if (!cell_of(x + c * fx - s * fy, y + s * fx + c * fy, ix, iy)) { blocked = false; break; }
+          const float z_s = stance_top[static_cast<size_t>(iy) * nx_ + ix] + static_cast<float>(core.flatness);
+          if (!std::isfinite(z_s)) { blocked = false; break; }
+          for (const auto& points : sets[f])
+            if (!collides(points, z_s)) { blocked = false; break; }
+        }
+        if (blocked) mask |= uint64_t{1} << b;
+      }
+      blocked_[i] = mask;
+      blocked_count_ += static_cast<size_t>(__builtin_popcountll(mask));
+    }
+}
+
+// Dijkstra over (cell, interval of passable headings): two nodes of neighbouring cells are joined
+// when they share a heading (the robot moves without turning), with the 2D edge costs.
+void DijkstraHeuristic::search_intervals(const std::vector<float>& top, const HeuristicParams& params, double goal_x,
+                                         double goal_y, double tolerance) {
+  const size_t n = static_cast<size_t>(nx_) * ny_;
+  const uint64_t all = bins_ == 64 ? ~uint64_t{0} : (uint64_t{1} << bins_) - 1;
+  const float inf = std::numeric_limits<float>::infinity();
+  first_interval_.assign(n + 1, 0);
+  intervals_.clear();
+  for (size_t i = 0; i < n; ++i) {
+    first_interval_[i] = static_cast<int>(intervals_.size());
+    const uint64_t free = all & ~blocked_[i];
+    if (free == all) {
+      intervals_.push_back({all, inf});
+      continue;
+    }
+    // circular runs of set bits
+    for (int b = 0; b < bins_; ++b) {
+      const bool set = free >> b & 1, prev = free >> ((b + bins_ - 1) % bins_) & 1;
+      if (!set || prev) continue;
+      uint64_t run = 0;
+      for (int k = b; free >> (k % bins_) & 1 && !(run >> (k % bins_) & 1); ++k) run |= uint64_t{1} << (k % bins_);
+      intervals_.push_back({run, inf});
+    }
+  }
+  first_interval_[n] = static_cast<int>(intervals_.size());
+  std::vector<int> cell_of_node(intervals_.size());
+  for (size_t i = 0; i < n; ++i)
+    for (int k = first_interval_[i]; k < first_interval_[i + 1]; ++k) cell_of_node[k] = static_cast<int>(i);
+  using Item = std::pair<float, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  for (int cy = 0; cy < ny_; ++cy)
+    for (int cx = 0; cx < nx_; ++cx) {
+      const double x = origin_x_ + (cx + 0.5) * cell_, y = origin_y_ + (cy + 0.5) * cell_;
+      if (std::hypot(x - goal_x, y - goal_y) > tolerance + 0.5 * cell_) continue;
+      const size_t i = static_cast<size_t>(cy) * nx_ + cx;
+      for (int k = first_interval_[i]; k < first_interval_[i + 1]; ++k) {
+        intervals_[k].cost = 0;
+        open.push({0.f, k});
+      }
+    }
+  while (!open.empty()) {
+    const auto [c, k] = open.top();
+    open.pop();
+    if (c > intervals_[k].cost) continue;
+    const int i = cell_of_node[k];
+    const int cx = i % nx_, cy = i / nx_;
+    const uint64_t bins = intervals_[k].bins;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (!dx && !dy) continue;
+        const int x = cx + dx, y = cy + dy;
+        if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
+        const int j = y * nx_ + x;
+        const float a = top[i], b = top[j];
+        const double dh = (std::isnan(a) || std::isnan(b)) ? 0.0 : std::abs(a - b);
+        double step = cell_ * std::hypot(dx, dy);
+        if (dh > params.level) {
+          if (!params.can_change_height || dh > params.max_step_height) continue;
+          step += params.elevation_cost;
+        }
+        const float next = static_cast<float>(c + step);
+        for (int m = first_interval_[j]; m < first_interval_[j + 1]; ++m)
+          if ((intervals_[m].bins & bins) && next < intervals_[m].cost) {
+            intervals_[m].cost = next;
+            open.push({next, m});
+          }
+      }
+  }
 }
 
 double DijkstraHeuristic::distance(double x, double y) const {
@@ -123,6 +373,18 @@ double DijkstraHeuristic::distance(double x, double y) const {
   if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) return std::numeric_limits<double>::infinity();
   // the centre may sit anywhere in its cell: subtract half a diagonal
   return std::max(0.0, cost_[static_cast<size_t>(cy) * nx_ + cx] - 0.71 * cell_);
+}
+
+double DijkstraHeuristic::distance(double x, double y, double theta) const {
+  if (bins_ == 0) return distance(x, y);
+  const int cx = static_cast<int>(std::floor((x - origin_x_) / cell_)), cy = static_cast<int>(std::floor((y - origin_y_) / cell_));
+  if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) return std::numeric_limits<double>::infinity();
+  const double wrapped = theta - 2 * M_PI * std::floor((theta + M_PI) / (2 * M_PI));   // [-pi, pi)
+  const int bin = std::clamp(static_cast<int>(std::floor((wrapped + M_PI) / (2 * M_PI) * bins_)), 0, bins_ - 1);
+  const size_t i = static_cast<size_t>(cy) * nx_ + cx;
+  for (int k = first_interval_[i]; k < first_interval_[i + 1]; ++k)
+    if (intervals_[k].bins >> bin & 1) return std::max(0.0, intervals_[k].cost - 0.71 * cell_);
+  return std::numeric_limits<double>::infinity();   // the body does not fit: a dead end
 }
 
 }  // namespace humanav::footstep_planner

@@ -6,9 +6,9 @@
 #include <ctime>
 #include <cmath>
 #include <limits>
-#include <queue>
+#include <memory>
+#include <tuple>
 #include <sstream>
-#include <unordered_map>
 
 namespace humanav::footstep_planner {
 namespace {
@@ -48,7 +48,8 @@ std::vector<PlannedStep> PlanResult::steps() const {
 }
 
 FootstepPlanner::FootstepPlanner(ActionSet actions, const IhmSet& ihms, PlannerOptions options)
-    : actions_(std::move(actions)), ihms_(ihms), options_(options), heuristic_(HeuristicParams::for_actions(actions_)) {}
+    : actions_(std::move(actions)), ihms_(ihms), options_(options), heuristic_(HeuristicParams::for_actions(actions_)),
+      body_core_(BodyCore::from(ihms_, actions_, options_.flatness)) {}
 
 Pose2 FootstepPlanner::centre_of(const FootState& s) {
   return geometry::compose(s.sole, {0, s.stance == Foot::right ? kHalfSeparation : -kHalfSeparation, 0});
@@ -201,7 +202,7 @@ bool on_grid(const FootState& s, double cell, double step, int bins, int& ix, in
 
 bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, const TerrainIndex& summary,
                                const FootState& from, const GridPose* grid, int index, Move& out, std::string* why,
-                               SupportCache* cache) const {
+                               SupportCache* cache, bool check_body) const {
   const Action& a = actions_[index];
   const Foot swing = other_foot(from.stance);
   // Explanations are only built when asked for: the search rejects most successors.
@@ -256,7 +257,7 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
     if (dz < a.dz_min || dz > a.dz_max) return fail([&] { return "height difference " + fmt_cm(dz) + " (eq. 5.4)"; });
     const InverseHeightmap* ihm = ihms_.find({index, from.context, 0});
     if (!ihm) return fail([] { return std::string("no inverse heightmap"); });
-    if (body_collides(*ihm)) return fail([] { return std::string("body collides (eq. 5.5)"); });
+    if (check_body && body_collides(*ihm)) return fail([] { return std::string("body collides (eq. 5.5)"); });
     out.to = {landing, swing, ActionSet::context_after(a), z};
     out.dz = dz;
     return true;
@@ -276,7 +277,7 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
     return fail([&] { return "trail lands " + fmt_cm(z_trail - out.z_lead) + " off the lead"; });
   const InverseHeightmap* ihm = ihms_.find({index, Context::t_posture, height_bin(a.kind, dz)});
   if (!ihm) return fail([] { return std::string("no inverse heightmap"); });
-  if (body_collides(*ihm)) return fail([] { return std::string("body collides (eq. 5.5)"); });
+  if (check_body && body_collides(*ihm)) return fail([] { return std::string("body collides (eq. 5.5)"); });
   out.to = {trail, from.stance, Context::together, z_trail};
   out.dz = dz;
   return true;
@@ -316,6 +317,8 @@ struct Node {
   double g = kInf, h = 0;
   int parent = -1, action = -1;
   int edges_begin = -1, edges_count = 0;   // its successors, once expanded
+  double offered = kInf;   // the lowest g of a candidate edge into it in OPEN (lazy checks)
+  int pending = -1;        // candidate edges not in OPEN (a better one is): a list through edge_pending
   int closed_in = -1;      // ARA* iteration that expanded it
   bool open = false, incons = false;
 };
@@ -330,6 +333,16 @@ uint64_t key_of(int ix, int iy, int bin, Foot stance, Context context) {
 class StateIndex {
  public:
   explicit StateIndex(size_t capacity = 1 << 16) { rehash(capacity); }
+  /// Empty, keeping the table (up to a few MB) for the next search.
+  void clear() {
+    if (keys_.size() > (size_t{1} << 20)) {
+      keys_.clear(), keys_.shrink_to_fit(), values_.clear(), values_.shrink_to_fit();
+      rehash(1 << 16);
+      return;
+    }
+    std::fill(keys_.begin(), keys_.end(), kEmpty);
+    size_ = 0;
+  }
   /// The node of `key`, inserting `fresh` when it is new; second: inserted.
   std::pair<int, bool> find_or_insert(uint64_t key, int fresh) {
     if (2 * (size_ + 1) > keys_.size()) rehash(2 * keys_.size());
@@ -361,6 +374,55 @@ class StateIndex {
   int shift_ = 48;
 };
 
+// OPEN: (f, g, node, edge); edge -1: the node itself with its accepted g.
+using Entry = std::tuple<double, double, int, int>;
+
+/// A binary min-heap on a vector the caller keeps.
+struct MinHeap {
+  std::vector<Entry>& v;
+  bool empty() const { return v.empty(); }
+  const Entry& top() const { return v.front(); }
+  void push(const Entry& e) {
+    v.push_back(e);
+    std::push_heap(v.begin(), v.end(), std::greater<>());
+  }
+  void pop() {
+    std::pop_heap(v.begin(), v.end(), std::greater<>());
+    v.pop_back();
+  }
+  void rebuild() { std::make_heap(v.begin(), v.end(), std::greater<>()); }
+};
+
+/// The buffers of one search, kept per thread between plan() calls: on a virtual machine the
+/// fresh pages of a new map's index and of the node / edge arrays cost more than the whole
+/// search of an easy problem (~35 ms for the 2.5 m maps' TerrainIndex alone).
+struct Workspace {
+  std::unique_ptr<TerrainIndex> terrain;
+  std::vector<Node> nodes;
+  StateIndex index;
+  std::vector<Entry> heap, rekeyed;
+  std::vector<int> edge_target, edge_source, edge_pending, held_scratch;
+  std::vector<uint8_t> edge_action, edge_state, edge_held;
+  const TerrainIndex& index_of(const TerrainMap& map) {
+    if (!terrain) terrain = std::make_unique<TerrainIndex>(map);
+    else terrain->rebuild(map);
+    return *terrain;
+  }
+  void clear() {
+    // the memory of a long search (10 s: ~0.5 GB) is returned; that of a usual one (<= 1 M
+    // states, ~150 MB) is kept for the next
+    const bool release = nodes.capacity() > (size_t{1} << 20);
+    auto empty = [&](auto& v) {
+      v.clear();
+      if (release) v.shrink_to_fit();
+    };
+    empty(nodes), empty(heap), empty(rekeyed);
+    index.clear();
+    for (auto* v : {&edge_target, &edge_source, &edge_pending, &held_scratch}) empty(*v);
+    for (auto* v : {&edge_action, &edge_state, &edge_held}) empty(*v);
+  }
+};
+
 }  // namespace
 
 PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, const Pose2& goal) const {
@@ -373,7 +435,8 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
   const bool cpu = options_.cpu_time_limit;
   const auto t0 = Clock::now();
   const double cpu0 = cpu ? cpu_now() : 0.0;
-  auto elapsed = [&] { return cpu ? cpu_now() - cpu0 : std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto wall = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto elapsed = [&] { return cpu ? cpu_now() - cpu0 : wall(); };
   PlanResult result;
   auto finish = [&](PlanStatus s, const std::string& why) {
     result.status = s;
@@ -400,10 +463,14 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
     if (!somewhere) return finish(PlanStatus::goal_invalid, "goal unusable: " + *bad + " (and nowhere within its tolerance)");
   }
   const double tol = options_.goal_position_tolerance;
-  const DijkstraHeuristic dijkstra(map, goal.x, goal.y, tol, heuristic_, options_.dijkstra_cell);
+  const bool body_aware = options_.heuristic == HeuristicKind::dijkstra && options_.body_aware_heuristic;
+  const DijkstraHeuristic dijkstra(map, goal.x, goal.y, tol, heuristic_, options_.dijkstra_cell,
+                                   body_aware ? &body_core_ : nullptr, options_.heuristic_heading_bins);
   if (!std::isfinite(dijkstra.distance(start.x, start.y)))
     return finish(PlanStatus::goal_invalid, "goal unreachable: no traversable connection from the start in the heightmap");
-  const TerrainIndex summary(map);
+  thread_local Workspace workspace;
+  workspace.clear();
+  const TerrainIndex& summary = workspace.index_of(map);
   const auto table_ptr = tables();
   const Tables& tables = *table_ptr;
   // the robot centre beside the stance sole
@@ -414,9 +481,10 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
   };
   auto h_of = [&](const Node& n) {
     const Pose2 c = centre(n);
-    const double d = options_.heuristic == HeuristicKind::euclidean
-                         ? std::max(0.0, std::hypot(c.x - goal.x, c.y - goal.y) - tol)
-                         : dijkstra.distance(c.x, c.y);
+    // the body core applies to states that take planar / T steps, not to the T posture
+    const double d = options_.heuristic == HeuristicKind::euclidean ? std::max(0.0, std::hypot(c.x - goal.x, c.y - goal.y) - tol)
+                     : n.state.context == Context::t_posture ? dijkstra.distance(c.x, c.y)
+                                                              : dijkstra.distance(c.x, c.y, c.theta);
     return d / heuristic_.v_max;
   };
   auto is_goal = [&](const Node& n) {
@@ -425,9 +493,8 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
     return std::hypot(c.x - goal.x, c.y - goal.y) <= tol && std::abs(wrap(c.theta - goal.theta)) <= options_.goal_yaw_tolerance;
   };
 
-  std::vector<Node> nodes;
-  StateIndex index;
-  nodes.reserve(1 << 16);
+  std::vector<Node>& nodes = workspace.nodes;
+  StateIndex& index = workspace.index;
   for (Foot f : {Foot::right, Foot::left}) {
     Node n;
     n.state = {geometry::compose(start, {0, f == Foot::right ? -kHalfSeparation : kHalfSeparation, 0}), f, Context::together, start_z};
@@ -438,14 +505,20 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
     if (n.grid) index.find_or_insert(key_of(n.ix, n.iy, n.bin, n.state.stance, n.state.context), static_cast<int>(nodes.size()));
     nodes.push_back(n);
   }
-  using Entry = std::tuple<double, double, int>;   // f, g at push, node
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  // OPEN holds candidate edges: (f, g through the edge, target node, edge; -1: the node itself
+  // with its accepted g - the start states and OPEN u INCONS after re-keying). With lazy
+  // collision checks the edge's IHM test (5.5, the costly part) runs when the candidate is taken
+  // from OPEN, so the many successors that are generated but never expanded are never tested
+  // ("lazy weighted A*", Cohen et al. 2014); every candidate below the target's accepted g stays
+  // in OPEN, so an edge that fails leaves the next best one: the search expands the same states
+  // in the same order as with eager tests, only fewer IHM tests run.
+  MinHeap open{workspace.heap};
   double eps = std::max(1.0, options_.initial_epsilon);
-  auto push = [&](int i) {
+  auto push_node = [&](int i) {
     nodes[i].open = true;
-    open.push({nodes[i].g + eps * nodes[i].h, nodes[i].g, i});
+    open.push({nodes[i].g + eps * nodes[i].h, nodes[i].g, i, -1});
   };
-  for (int i = 0; i < static_cast<int>(nodes.size()); ++i) push(i);
+  for (int i = 0; i < static_cast<int>(nodes.size()); ++i) push_node(i);
   int best_goal = -1;
   for (int i = 0; i < static_cast<int>(nodes.size()); ++i)
     if (is_goal(nodes[i])) best_goal = i;
@@ -454,15 +527,82 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
   Move move;
   SupportCache supports(map, tables.cell, tables.bins);
   // successors of expanded states, reused by the later ARA* iterations (the map does not change)
-  std::vector<int> edge_target;
-  std::vector<uint8_t> edge_action;
+  std::vector<int>& edge_target = workspace.edge_target;
+  std::vector<int>& edge_source = workspace.edge_source;
+  std::vector<uint8_t>& edge_action = workspace.edge_action;
+  std::vector<uint8_t>& edge_state = workspace.edge_state;   // 0 untested, 1 collision-free, 2 collides
+  enum : uint8_t { kUntested = 0, kFree = 1, kCollides = 2 };
+  // the full test of edge e (footprints from the cache, then the IHM); sets the target's state
+  auto test_edge = [&](int e, FootState& to) {
+    const Node& u = nodes[edge_source[e]];
+    const GridPose from_grid{u.ix, u.iy, u.bin};
+    const bool ok = try_move(tables, map, summary, u.state, u.grid ? &from_grid : nullptr, edge_action[e], move, nullptr, &supports);
+    edge_state[e] = ok ? kFree : kCollides;
+    if (ok) to = move.to;
+    return ok;
+  };
+  std::vector<int>& edge_pending = workspace.edge_pending;
+  std::vector<uint8_t>& edge_held = workspace.edge_held;
+  std::vector<int>& held_scratch = workspace.held_scratch;
+  // A candidate edge into j with cost g_new: into OPEN when it is the best one so far, else held
+  // back on j's list (OPEN stays small; the held-back ones return when the best one collides).
+  auto offer = [&](int j, int e, double g_new) {
+    Node& s = nodes[j];
+    if (g_new >= s.g || !std::isfinite(s.h)) return;
+    if (g_new < s.offered) {
+      s.offered = g_new;
+      open.push({g_new + eps * s.h, g_new, j, e});
+    } else if (!edge_held[e]) {   // (a later ARA* iteration may offer the same edge again)
+      edge_held[e] = 1;
+      edge_pending[e] = s.pending;
+      s.pending = e;
+    }
+  };
+  auto release_held = [&](Node& s) {   // empties s's list; returns its first edge
+    const int first = s.pending;
+    for (int e = first; e >= 0; e = edge_pending[e]) edge_held[e] = 0;
+    s.pending = -1;
+    return first;
+  };
   for (int iteration = 0;; ++iteration) {
     // ImprovePath (Likhachev et al. 2004)
     while (!open.empty()) {
-      const auto [f, g_push, i] = open.top();
+      const auto [f, g_push, i, via] = open.top();
       if (best_goal >= 0 && nodes[best_goal].g <= f) break;
       open.pop();
-      if (!nodes[i].open || g_push != nodes[i].g) continue;   // stale entry
+      if (via < 0) {   // the node itself
+        if (!nodes[i].open || g_push != nodes[i].g) continue;   // stale entry
+      } else {         // a candidate edge into node i
+        if (g_push >= nodes[i].g || edge_state[via] == kCollides) continue;
+        FootState to = nodes[i].state;
+        if (edge_state[via] == kUntested && !test_edge(via, to)) {
+          // the best candidate into i collides: the ones held back compete again
+          Node& t = nodes[i];
+          if (g_push <= t.offered) {
+            t.offered = kInf;
+            std::vector<int>& back = held_scratch;
+            back.clear();
+            for (int e = release_held(t); e >= 0; e = edge_pending[e]) back.push_back(e);
+            for (int e : back) offer(i, e, nodes[edge_source[e]].g + actions_[edge_action[e]].duration);
+          }
+          continue;
+        }
+        Node& s = nodes[i];   // the edge holds: the target's g improves
+        release_held(s);      // the held-back candidates are no better
+        s.g = g_push;
+        s.parent = edge_source[via];
+        s.action = edge_action[via];
+        s.state = to;
+        if (is_goal(s) && (best_goal < 0 || s.g < nodes[best_goal].g)) best_goal = i;
+        if (s.closed_in == iteration) {   // ARA*: improved after its expansion this iteration: INCONS
+          s.incons = true;
+          continue;
+        }
+        if (best_goal >= 0 && nodes[best_goal].g <= f) {   // the goal reached: it stays in OPEN for the next iteration
+          push_node(i);
+          break;
+        }
+      }
       nodes[i].open = false;
       nodes[i].closed_in = iteration;
       if ((++result.expansions & 31) == 0 && limit > 0 && elapsed() > limit) {
@@ -470,28 +610,19 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
         break;
       }
       const double g = nodes[i].g;
-      auto relax = [&](int j, int a, const FootState* to) {
-        const double g_new = g + actions_[a].duration;
-        Node& s = nodes[j];
-        if (g_new >= s.g || !std::isfinite(s.h)) return;
-        s.g = g_new;
-        s.parent = i;
-        s.action = a;
-        if (to) s.state = *to;
-        if (is_goal(s) && (best_goal < 0 || s.g < nodes[best_goal].g)) best_goal = j;
-        if (s.closed_in != iteration) push(j);
-        else if (!s.incons) s.incons = true;
-      };
+      auto offer_from_here = [&](int j, int e) { offer(j, e, g + actions_[edge_action[e]].duration); };
       if (nodes[i].edges_begin >= 0) {   // expanded in an earlier ARA* iteration: its successors are known
-        for (int e = nodes[i].edges_begin; e < nodes[i].edges_begin + nodes[i].edges_count; ++e) relax(edge_target[e], edge_action[e], nullptr);
+        for (int e = nodes[i].edges_begin; e < nodes[i].edges_begin + nodes[i].edges_count; ++e)
+          if (edge_state[e] != kCollides) offer_from_here(edge_target[e], e);
         continue;
       }
       const FootState from = nodes[i].state;
       const GridPose from_grid{nodes[i].ix, nodes[i].iy, nodes[i].bin};
       const bool grid = nodes[i].grid;
       nodes[i].edges_begin = static_cast<int>(edge_target.size());
+      const bool lazy = options_.lazy_collision_checks;
       for (int a : actions_.allowed(from.context)) {
-        if (!try_move(tables, map, summary, from, grid ? &from_grid : nullptr, a, move, nullptr, &supports)) continue;
+        if (!try_move(tables, map, summary, from, grid ? &from_grid : nullptr, a, move, nullptr, &supports, !lazy)) continue;
         const auto [j, inserted] = index.find_or_insert(
             key_of(move.grid.ix, move.grid.iy, move.grid.bin, move.to.stance, move.to.context), static_cast<int>(nodes.size()));
         if (inserted) {
@@ -503,30 +634,39 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
           nodes.push_back(m);
         }
         edge_target.push_back(j);
+        edge_source.push_back(i);
         edge_action.push_back(static_cast<uint8_t>(a));
-        relax(j, a, &move.to);
+        edge_state.push_back(lazy ? kUntested : kFree);
+        edge_pending.push_back(-1);
+        edge_held.push_back(0);
+        offer_from_here(j, static_cast<int>(edge_target.size()) - 1);
       }
       nodes[i].edges_count = static_cast<int>(edge_target.size()) - nodes[i].edges_begin;
     }
     if (best_goal >= 0 && !timed_out) {
       const double cost = nodes[best_goal].g;
       if (result.solutions.empty() || cost < result.solutions.back().cost - 1e-9 || eps < result.solutions.back().epsilon) {
-        if (result.first_solution_s < 0) result.first_solution_s = elapsed();
-        result.solutions.push_back({elapsed(), eps, cost});
+        if (result.first_solution_s < 0) result.first_solution_s = elapsed(), result.first_solution_expansions = result.expansions;
+        result.solutions.push_back({elapsed(), eps, cost, wall()});
       }
       result.epsilon = eps;
     }
     if (timed_out || eps <= 1.0 || open.empty() || options_.stop_after_first) break;
     // next bound; OPEN u INCONS re-keyed, CLOSED emptied (by the iteration counter)
     eps = eps > 2.0 ? eps - 2.0 : eps > 1.5 ? 1.5 : eps > 1.2 ? 1.2 : eps > 1.1 ? 1.1 : 1.0;
-    std::vector<Entry> rekeyed;
+    std::vector<Entry>& rekeyed = workspace.rekeyed;
+    rekeyed.clear();
     for (int i = 0; i < static_cast<int>(nodes.size()); ++i)
       if (nodes[i].open || nodes[i].incons) {
         nodes[i].open = true;
         nodes[i].incons = false;
-        rekeyed.push_back({nodes[i].g + eps * nodes[i].h, nodes[i].g, i});
+        rekeyed.push_back({nodes[i].g + eps * nodes[i].h, nodes[i].g, i, -1});
       }
-    open = std::priority_queue<Entry, std::vector<Entry>, std::greater<>>(std::greater<>(), std::move(rekeyed));
+    // candidate edges still below their target's g (untested or collision-free) stay candidates
+    for (const auto& [f_old, g_c, j, e] : workspace.heap)
+      if (e >= 0 && g_c < nodes[j].g && edge_state[e] != kCollides) rekeyed.push_back({g_c + eps * nodes[j].h, g_c, j, e});
+    workspace.heap.swap(rekeyed);
+    open.rebuild();
   }
   if (best_goal < 0) {
     if (timed_out) return finish(PlanStatus::timeout, "no plan within " + std::to_string(limit) + " s");
@@ -534,7 +674,7 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
   }
   if (result.solutions.empty()) {   // a goal reached in the interrupted first search: still valid, bound unknown
     result.first_solution_s = elapsed();
-    result.solutions.push_back({elapsed(), eps, nodes[best_goal].g});
+    result.solutions.push_back({elapsed(), eps, nodes[best_goal].g, wall()});
     result.epsilon = eps;
   }
   // the path, replayed from the parents (the same deterministic checks)

@@ -73,9 +73,13 @@ std::string validate_terrain(const TerrainMap& map, const std::vector<float>& va
   return why.str();
 }
 
-TerrainIndex::TerrainIndex(const TerrainMap& map, int tile)
-    : map_(map), tile_(tile), tiles_x_((map.width + tile - 1) / tile), tiles_y_((map.height + tile - 1) / tile),
-      row_blocks_((map.width + kRowBlock - 1) / kRowBlock) {
+TerrainIndex::TerrainIndex(const TerrainMap& map, int tile) : map_(&map), tile_(tile) { rebuild(map); }
+
+void TerrainIndex::rebuild(const TerrainMap& map) {
+  map_ = &map;
+  const int tile = tile_;
+  tiles_x_ = (map.width + tile - 1) / tile, tiles_y_ = (map.height + tile - 1) / tile;
+  row_blocks_ = (map.width + kRowBlock - 1) / kRowBlock;
   const float inf = std::numeric_limits<float>::infinity();
   const size_t n = static_cast<size_t>(map.width + 1) * (map.height + 1);
   sum_.assign(n, 0.0), sum_sq_.assign(n, 0.0), count_.assign(n, 0);
@@ -83,24 +87,40 @@ TerrainIndex::TerrainIndex(const TerrainMap& map, int tile)
   block_top_.assign(static_cast<size_t>(row_blocks_) * map.height, -inf);
   block_bottom_.assign(block_top_.size(), inf);
   row_known_.assign(static_cast<size_t>(map.width + 1) * map.height, 0);
-  for (int y = 0; y < map.height; ++y)
+  // Row by row: the running sums of the row plus the integral image of the row above (no
+  // dependency on the cell to the left through memory, no divisions per cell).
+  for (int y = 0; y < map.height; ++y) {
+    const float* heights = &map.heights[static_cast<size_t>(y) * map.width];
+    const size_t above = at(0, y), here = at(0, y + 1);
+    const size_t row = static_cast<size_t>(y) * (map.width + 1);
+    double run = 0, run_sq = 0;
+    int run_known = 0;
+    float* tiles = &tile_top_[static_cast<size_t>(y / tile) * tiles_x_];
+    float* tops = &block_top_[static_cast<size_t>(y) * row_blocks_];
+    float* bottoms = &block_bottom_[static_cast<size_t>(y) * row_blocks_];
     for (int x = 0; x < map.width; ++x) {
-      const float h = map.at(x, y);
+      const float h = heights[x];
       const bool known = !std::isnan(h);
       const double v = known ? h : 0.0;
-      sum_[at(x + 1, y + 1)] = v + sum_[at(x, y + 1)] + sum_[at(x + 1, y)] - sum_[at(x, y)];
-      sum_sq_[at(x + 1, y + 1)] = v * v + sum_sq_[at(x, y + 1)] + sum_sq_[at(x + 1, y)] - sum_sq_[at(x, y)];
-      count_[at(x + 1, y + 1)] = known + count_[at(x, y + 1)] + count_[at(x + 1, y)] - count_[at(x, y)];
-      const size_t row = static_cast<size_t>(y) * (map.width + 1);
-      row_known_[row + x + 1] = row_known_[row + x] + known;
-      if (known) {
-        float& t = tile_top_[static_cast<size_t>(y / tile) * tiles_x_ + x / tile];
-        t = std::max(t, h);
-        const size_t b = static_cast<size_t>(y) * row_blocks_ + x / kRowBlock;
-        block_top_[b] = std::max(block_top_[b], h);
-        block_bottom_[b] = std::min(block_bottom_[b], h);
-      }
+      run += v, run_sq += v * v, run_known += known;
+      sum_[here + x + 1] = sum_[above + x + 1] + run;
+      sum_sq_[here + x + 1] = sum_sq_[above + x + 1] + run_sq;
+      count_[here + x + 1] = count_[above + x + 1] + run_known;
+      row_known_[row + x + 1] = run_known;
     }
+    for (int x0 = 0, t = 0; x0 < map.width; x0 += tile, ++t) {   // tile and row-block extrema
+      float top = tiles[t];
+      for (int x = x0; x < std::min(map.width, x0 + tile); ++x)
+        if (!std::isnan(heights[x])) top = std::max(top, heights[x]);
+      tiles[t] = top;
+    }
+    for (int x0 = 0, b = 0; x0 < map.width; x0 += kRowBlock, ++b) {
+      float top = -inf, bottom = inf;
+      for (int x = x0; x < std::min(map.width, x0 + kRowBlock); ++x)
+        if (!std::isnan(heights[x])) top = std::max(top, heights[x]), bottom = std::min(bottom, heights[x]);
+      tops[b] = top, bottoms[b] = bottom;
+    }
+  }
   coarse_x_ = (tiles_x_ + kCoarse - 1) / kCoarse, coarse_y_ = (tiles_y_ + kCoarse - 1) / kCoarse;
   coarse_top_.assign(static_cast<size_t>(coarse_x_) * coarse_y_, -inf);
   for (int ty = 0; ty < tiles_y_; ++ty)
@@ -123,12 +143,12 @@ TerrainIndex::TerrainIndex(const TerrainMap& map, int tile)
 }
 
 void TerrainIndex::add_row_span(int iy, int ix0, int ix1, FootprintSupport& out) const {
-  const size_t row = static_cast<size_t>(iy) * (map_.width + 1);
+  const size_t row = static_cast<size_t>(iy) * (map_->width + 1);
   const int known = row_known_[row + ix1 + 1] - row_known_[row + ix0];
   if (known == 0) return;
   out.known += known;
   auto cell = [&](int ix) {
-    const float h = map_.at(ix, iy);
+    const float h = map_->at(ix, iy);
     if (std::isnan(h)) return;
     out.top = std::max(out.top, static_cast<double>(h));
     out.bottom = std::min(out.bottom, static_cast<double>(h));
@@ -148,7 +168,7 @@ void TerrainIndex::add_row_span(int iy, int ix0, int ix1, FootprintSupport& out)
 }
 
 std::optional<FootprintSupport> TerrainIndex::uniform_box(int x0, int y0, int x1, int y1) const {
-  if (x0 < 0 || y0 < 0 || x1 >= map_.width || y1 >= map_.height || x1 < x0 || y1 < y0) return std::nullopt;
+  if (x0 < 0 || y0 < 0 || x1 >= map_->width || y1 >= map_->height || x1 < x0 || y1 < y0) return std::nullopt;
   auto box = [&](const auto& v) { return v[at(x1 + 1, y1 + 1)] - v[at(x0, y1 + 1)] - v[at(x1 + 1, y0)] + v[at(x0, y0)]; };
   const int n = box(count_);
   FootprintSupport out;
@@ -164,20 +184,20 @@ std::optional<FootprintSupport> TerrainIndex::uniform_box(int x0, int y0, int x1
 }
 
 float TerrainIndex::top_near(double x, double y, double radius) const {
-  const double t = tile_ * map_.resolution;
+  const double t = tile_ * map_->resolution;
   if (radius <= kDilation * t) {
-    const int tx = static_cast<int>(std::floor((x - map_.origin_x) / t)), ty = static_cast<int>(std::floor((y - map_.origin_y) / t));
+    const int tx = static_cast<int>(std::floor((x - map_->origin_x) / t)), ty = static_cast<int>(std::floor((y - map_->origin_y) / t));
     if (tx >= 0 && ty >= 0 && tx < tiles_x_ && ty < tiles_y_) return near_top_[static_cast<size_t>(ty) * tiles_x_ + tx];
   }
   return top_within(x, y, radius);
 }
 
 float TerrainIndex::top_near_coarse(double x, double y, double radius) const {
-  const double t = kCoarse * tile_ * map_.resolution;
-  const int x0 = std::max(0, static_cast<int>(std::floor((x - radius - map_.origin_x) / t)));
-  const int x1 = std::min(coarse_x_ - 1, static_cast<int>(std::floor((x + radius - map_.origin_x) / t)));
-  const int y0 = std::max(0, static_cast<int>(std::floor((y - radius - map_.origin_y) / t)));
-  const int y1 = std::min(coarse_y_ - 1, static_cast<int>(std::floor((y + radius - map_.origin_y) / t)));
+  const double t = kCoarse * tile_ * map_->resolution;
+  const int x0 = std::max(0, static_cast<int>(std::floor((x - radius - map_->origin_x) / t)));
+  const int x1 = std::min(coarse_x_ - 1, static_cast<int>(std::floor((x + radius - map_->origin_x) / t)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((y - radius - map_->origin_y) / t)));
+  const int y1 = std::min(coarse_y_ - 1, static_cast<int>(std::floor((y + radius - map_->origin_y) / t)));
   float best = -std::numeric_limits<float>::infinity();
   for (int ty = y0; ty <= y1; ++ty)
     for (int tx = x0; tx <= x1; ++tx) best = std::max(best, coarse_top_[static_cast<size_t>(ty) * coarse_x_ + tx]);
@@ -185,11 +205,11 @@ float TerrainIndex::top_near_coarse(double x, double y, double radius) const {
 }
 
 float TerrainIndex::top_within(double x, double y, double radius) const {
-  const double t = tile_ * map_.resolution;
-  const int x0 = std::max(0, static_cast<int>(std::floor((x - radius - map_.origin_x) / t)));
-  const int x1 = std::min(tiles_x_ - 1, static_cast<int>(std::floor((x + radius - map_.origin_x) / t)));
-  const int y0 = std::max(0, static_cast<int>(std::floor((y - radius - map_.origin_y) / t)));
-  const int y1 = std::min(tiles_y_ - 1, static_cast<int>(std::floor((y + radius - map_.origin_y) / t)));
+  const double t = tile_ * map_->resolution;
+  const int x0 = std::max(0, static_cast<int>(std::floor((x - radius - map_->origin_x) / t)));
+  const int x1 = std::min(tiles_x_ - 1, static_cast<int>(std::floor((x + radius - map_->origin_x) / t)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((y - radius - map_->origin_y) / t)));
+  const int y1 = std::min(tiles_y_ - 1, static_cast<int>(std::floor((y + radius - map_->origin_y) / t)));
   float best = -std::numeric_limits<float>::infinity();
   for (int ty = y0; ty <= y1; ++ty)
     for (int tx = x0; tx <= x1; ++tx) best = std::max(best, tile_top_[static_cast<size_t>(ty) * tiles_x_ + tx]);

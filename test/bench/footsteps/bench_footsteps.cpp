@@ -6,6 +6,8 @@
 #include <humanav/footstep_planner/ihm_generator.hpp>
 #include <humanav/footstep_planner/planner.hpp>
 
+#include "../../footstep_planner/world_heightmap.hpp"
+
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -76,10 +78,10 @@ std::vector<Problem> random_problems(const TerrainMap& map, const FootstepPlanne
   return out;
 }
 
-double cost_at(const PlanResult& r, double t) {
+double cost_at(const PlanResult& r, double t, bool wall = false) {
   double best = -1;
   for (const auto& s : r.solutions)
-    if (s.time_s <= t) best = s.cost;
+    if ((wall ? s.wall_s : s.time_s) <= t) best = s.cost;
   return best;
 }
 
@@ -151,9 +153,22 @@ int main(int argc, char** argv) {
   app.add_option("--cache", cache_dir, "optimal costs per seed are kept here");
   app.add_option("--pictures", pictures, "maps drawn with their plans");
   bool optimal_only = false, summarize = false, cpu_time = false;
+  std::vector<int> only_maps;
+  int only_problem = -1;
+  std::vector<std::string> planners = {"dijkstra", "euclid", "planar"};
+  app.add_option("--only-map", only_maps, "plan only on these maps (the others are still generated: same problems)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--only-problem", only_problem, "plan only this problem of each map");
+  app.add_option("--planners", planners, "which runs: dijkstra euclid planar (profiling; the table needs all three)");
   app.add_flag("--cpu-time", cpu_time, "limits and times in the planning thread's CPU time (a loaded machine)");
   app.add_flag("--optimal-only", optimal_only, "only compute the missing optimal costs (A*, eps = 1, --optimal-limit) into the cache");
   app.add_flag("--summarize", summarize, "no planning: the table from the last run's per-problem results and the cached optimal costs");
+  bool eager = false, body_aware = false;
+  app.add_flag("--eager-collision-checks", eager, "IHM tests when successors are generated (the baseline of lazy checks)");
+  app.add_flag("--body-aware-heuristic", body_aware, "the Dijkstra heuristic over (cell, heading) where the body core fits");
+  double passage_width = 0;
+  app.add_option("--passage", passage_width,
+                 "only the clutter course's passage (start 0.6 m before it, goal beyond), slot widened to this width (m; 0.22: the world's)");
   CLI11_PARSE(app, argc, argv);
 
   std::string note;
@@ -161,7 +176,23 @@ int main(int argc, char** argv) {
   std::cout << note << "\n";
   PlannerOptions base;
   base.time_limit = long_limit;
+  if (passage_width > 0) {   // the narrow passage of components/sim/worlds/clutter_course.yaml
+    const TerrainMap map = worlds::clutter_passage_map(passage_width);
+    PlannerOptions o = base;
+    o.cpu_time_limit = cpu_time;
+    o.time_limit = short_limit;
+    o.lazy_collision_checks = !eager;
+    o.body_aware_heuristic = body_aware;
+    const auto r = FootstepPlanner(ActionSet::nao(), ihms, o).plan(map, {3.8, 1.0, 0}, {5.1, 1.0, 0});
+    std::printf("passage %.2f m: %s %s first solution %.3f s (%zu expansions), cost %.2f, eps %.2f\n", passage_width,
+                status_name(r.status), r.reason.c_str(), r.first_solution_s, r.first_solution_expansions, r.cost, r.epsilon);
+    for (const auto& s : r.steps())
+      if (s.pose.x > 4.3 && s.pose.x < 4.8) std::printf("  %s %s sole (%.3f, %.3f) yaw %.0f deg\n", kind_name(s.kind), foot_name(s.foot), s.pose.x, s.pose.y, s.pose.theta * 180 / M_PI);
+    return r.ok() ? 0 : 1;
+  }
   base.cpu_time_limit = cpu_time;
+  base.lazy_collision_checks = !eager;
+  base.body_aware_heuristic = body_aware;
   ActionSet::Options planar_opts;
   planar_opts.planar_only = true;
 
@@ -180,6 +211,8 @@ int main(int argc, char** argv) {
   // What the table needs of each run: the first solution's time and the cost held at each limit.
   struct RunSummary {
     double first = -1, cost_short = -1, cost_long = -1, epsilon = 0;
+    // the same in wall-clock time (equal to the above without --cpu-time)
+    double first_wall = -1, cost_short_wall = -1, cost_long_wall = -1;
   };
   struct Row {
     Problem p;
@@ -187,7 +220,9 @@ int main(int argc, char** argv) {
     std::map<std::string, RunSummary> runs;
   };
   auto summary_of = [&](const PlanResult& r) {
-    return RunSummary{r.ok() ? r.first_solution_s : -1, cost_at(r, short_limit), cost_at(r, long_limit), r.ok() ? r.epsilon : 0};
+    const double first_wall = r.ok() && !r.solutions.empty() ? r.solutions.front().wall_s : -1;
+    return RunSummary{r.ok() ? r.first_solution_s : -1, cost_at(r, short_limit), cost_at(r, long_limit), r.ok() ? r.epsilon : 0,
+                      first_wall, cost_at(r, short_limit, true), cost_at(r, long_limit, true)};
   };
   std::vector<Row> rows;
   std::filesystem::create_directories(std::filesystem::path(output).parent_path());
@@ -199,12 +234,20 @@ int main(int argc, char** argv) {
                                 std::to_string(problems) + ".txt";
   const char* kRuns[] = {"dijkstra", "euclid", "planar"};
   if (summarize) {
-    std::ifstream in(runs_path);
-    Row row;
-    while (in >> row.p.map >> row.p.index) {
+    std::ifstream file(runs_path);
+    std::string line;
+    while (std::getline(file, line)) {
+      std::istringstream in(line);
+      Row row;
+      if (!(in >> row.p.map >> row.p.index)) continue;
       for (const char* h : kRuns) {
         auto& r = row.runs[h];
         in >> r.first >> r.cost_short >> r.cost_long >> r.epsilon;
+      }
+      for (const char* h : kRuns) {   // wall-clock columns (older files: none, the CPU ones stand in)
+        auto& r = row.runs[h];
+        if (!(in >> r.first_wall >> r.cost_short_wall >> r.cost_long_wall))
+          r.first_wall = r.first, r.cost_short_wall = r.cost_short, r.cost_long_wall = r.cost_long;
       }
       auto it = optimal.find({row.p.map, row.p.index});
       row.optimal = it == optimal.end() ? -1 : it->second;
@@ -219,6 +262,9 @@ int main(int argc, char** argv) {
     const auto list = random_problems(map, dijkstra, mi, problems, rng);
     std::vector<std::pair<Problem, PlanResult>> drawn;
     for (const auto& p : list) {
+      if ((!only_maps.empty() && std::find(only_maps.begin(), only_maps.end(), mi) == only_maps.end()) ||
+          (only_problem >= 0 && p.index != only_problem))
+        continue;
       Row row;
       row.p = p;
       auto astar = [&] {
@@ -240,12 +286,13 @@ int main(int argc, char** argv) {
       }
       PlannerOptions o = base;
       std::map<std::string, PlanResult> results;
+      auto wanted = [&](const char* run) { return std::find(planners.begin(), planners.end(), run) != planners.end(); };
       for (auto h : {HeuristicKind::dijkstra, HeuristicKind::euclidean}) {
         o.heuristic = h;
-        results[heuristic_name(h)] = FootstepPlanner(ActionSet::nao(), ihms, o).plan(map, p.start, p.goal);
+        if (wanted(heuristic_name(h))) results[heuristic_name(h)] = FootstepPlanner(ActionSet::nao(), ihms, o).plan(map, p.start, p.goal);
       }
       o.heuristic = HeuristicKind::dijkstra;
-      results["planar"] = FootstepPlanner(ActionSet::nao(planar_opts), ihms, o).plan(map, p.start, p.goal);
+      if (wanted("planar")) results["planar"] = FootstepPlanner(ActionSet::nao(planar_opts), ihms, o).plan(map, p.start, p.goal);
       for (const char* h : kRuns) row.runs[h] = summary_of(results[h]);
       // An ARA* run that completed its eps = 1 iteration found the optimal cost (that iteration is
       // A* with eps = 1, started from the earlier iterations' g-values): no separate A* needed.
@@ -270,13 +317,17 @@ int main(int argc, char** argv) {
           const auto& r = row.runs[h];
           out << " " << r.first << " " << r.cost_short << " " << r.cost_long << " " << r.epsilon;
         }
+        for (const char* h : kRuns) {
+          const auto& r = row.runs[h];
+          out << " " << r.first_wall << " " << r.cost_short_wall << " " << r.cost_long_wall;
+        }
         out << "\n";
       }
       const auto& d = results["dijkstra"];
       const auto& e = results["euclid"];
-      std::printf("map %d problem %d  %.2f m  dijkstra %s first %.3f s cost %.2f / %.2f eps %.2f (%zu states) | euclid %s first %.3f s cost %.2f / %.2f eps %.2f (%zu states) | planar %s | optimal %.2f\n",
+      std::printf("map %d problem %d  %.2f m  dijkstra %s first %.3f s (%zu exp) cost %.2f / %.2f eps %.2f (%zu states) | euclid %s first %.3f s cost %.2f / %.2f eps %.2f (%zu states) | planar %s | optimal %.2f\n",
                   mi, p.index, std::hypot(p.goal.x - p.start.x, p.goal.y - p.start.y), status_name(d.status),
-                  d.first_solution_s, row.runs["dijkstra"].cost_short, d.cost, d.epsilon, d.expansions, status_name(e.status),
+                  d.first_solution_s, d.first_solution_expansions, row.runs["dijkstra"].cost_short, d.cost, d.epsilon, d.expansions, status_name(e.status),
                   e.first_solution_s, row.runs["euclid"].cost_short, e.cost, e.epsilon, e.expansions,
                   status_name(results["planar"].status), row.optimal);
       std::fflush(stdout);
@@ -327,6 +378,34 @@ int main(int argc, char** argv) {
                   limit == long_limit ? (", eps bound mean " + std::to_string(mean(bound))).c_str() : "");
       if (limit == short_limit) json << "  \"median_first_solution_s_" << h << "\": " << median(first) << ",\n";
     }
+  // wall clock beside the CPU time (a --cpu-time run on a loaded machine: what a wall limit gives)
+  if (cpu_time) {
+    std::printf("\nwall clock:\n");
+    for (const char* h : {"dijkstra", "euclid"})
+      for (double limit : {long_limit, short_limit}) {
+        int solved = 0;
+        std::vector<double> first, ratio;
+        for (const auto& r : rows) {
+          const auto& run = r.runs.at(h);
+          const double c = limit == short_limit ? run.cost_short_wall : run.cost_long_wall;
+          if (c < 0) continue;
+          ++solved;
+          first.push_back(run.first_wall);
+          if (r.optimal > 0) ratio.push_back(c / r.optimal);
+        }
+        const double rate = rows.empty() ? 0 : static_cast<double>(solved) / rows.size();
+        const std::string tag = std::to_string(static_cast<int>(limit)) + "s";
+        std::printf("%-10s %-6s %-9.2f %.3f (%.3f±%.3f)        %.3f (n=%zu)\n", h, tag.c_str(), rate, median(first), mean(first),
+                    stddev(first), mean(ratio), ratio.size());
+        json << "  \"wall_success_rate_" << tag << "_" << h << "\": " << rate << ",\n";
+        json << "  \"wall_median_first_solution_s_" << h << "_" << tag << "\": " << median(first) << ",\n";
+        json << "  \"wall_suboptimality_" << h << "_" << tag << "\": " << mean(ratio) << ",\n";
+      }
+    int planar_wall = 0;
+    for (const auto& r : rows) planar_wall += r.runs.at("planar").cost_long_wall >= 0;
+    json << "  \"wall_planar_only_success_rate_10s\": " << (rows.empty() ? 0.0 : double(planar_wall) / rows.size()) << ",\n";
+    std::printf("planar-only success at %.0f s wall: %.2f\n", long_limit, rows.empty() ? 0.0 : double(planar_wall) / rows.size());
+  }
   int planar_solved = 0;
   for (const auto& r : rows) planar_solved += r.runs.at("planar").cost_long >= 0;
   const double planar_rate = rows.empty() ? 0 : static_cast<double>(planar_solved) / rows.size();
@@ -337,6 +416,9 @@ int main(int argc, char** argv) {
   json << "  \"optimal_known\": " << optimal_known << ",\n";
   json << "  \"thesis_suboptimality_dijkstra_5s\": 1.08,\n  \"thesis_suboptimality_dijkstra_10s\": 1.04,\n";
   json << "  \"thesis_first_solution_s_dijkstra_5s\": 0.71,\n  \"thesis_planar_only_success_rate_10s\": 0.91\n}\n";
-  std::ofstream(output) << json.str();
+  std::string text = json.str();   // no NaN in JSON: runs not made or without solutions give null
+  for (const std::string nan : {": -nan", ": nan"})
+    for (size_t at = text.find(nan); at != std::string::npos; at = text.find(nan, at)) text.replace(at, nan.size(), ": null");
+  std::ofstream(output) << text;
   std::cout << "wrote " << output << " and " << png_base << "_map*.png\n";
 }

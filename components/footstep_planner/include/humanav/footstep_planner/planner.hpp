@@ -30,6 +30,9 @@ struct PlannerOptions {
   bool stop_after_first = false;    // return the first solution (no improvement)
   double dijkstra_cell = 0.02;      // m
   bool cpu_time_limit = false;      // time_limit and the reported times in thread CPU time (benchmarks)
+  bool body_aware_heuristic = false; // Dijkstra over (cell, heading) where the body core fits (heuristic.hpp; opt-in, see docs)
+  int heuristic_heading_bins = 36;
+  bool lazy_collision_checks = true;  // the IHM test (5.5) of an edge when its target is taken from OPEN
 };
 
 enum class PlanStatus { found, no_path, timeout, map_invalid, start_invalid, goal_invalid };
@@ -62,6 +65,7 @@ struct Transition {
 
 struct Solution {
   double time_s = 0, epsilon = 0, cost = 0;
+  double wall_s = 0;            // wall-clock time of it (time_s is CPU time with cpu_time_limit)
 };
 
 struct PlanResult {
@@ -73,6 +77,7 @@ struct PlanResult {
   double epsilon = 0;                    // bound of the returned plan
   double first_solution_s = -1, planning_time_s = 0;
   size_t expansions = 0;
+  size_t first_solution_expansions = 0;  // states expanded until the first solution
   std::vector<Solution> solutions;       // every improvement
   bool ok() const { return status == PlanStatus::found; }
   std::vector<PlannedStep> steps() const;
@@ -97,6 +102,7 @@ class FootstepPlanner {
   const PlannerOptions& options() const { return options_; }
   PlannerOptions& options() { return options_; }
   const HeuristicParams& heuristic_params() const { return heuristic_; }
+  const BodyCore& body_core() const { return body_core_; }
   /// Why the robot cannot stand with its centre at `centre` (nullopt: it can); `z` its height.
   std::optional<std::string> standing_problem(const TerrainMap& map, const Pose2& centre, double* z = nullptr) const;
   static Pose2 centre_of(const FootState& s);
@@ -111,7 +117,8 @@ class FootstepPlanner {
   struct Move;      // what an action does from a state, without the allocation of a Transition
   struct SupportCache;   // footprint support per landing on the state grid, for one plan() call
   bool try_move(const Tables& tables, const TerrainMap& map, const TerrainIndex& summary, const FootState& from,
-                const GridPose* grid, int index, Move& out, std::string* why, SupportCache* cache = nullptr) const;
+                const GridPose* grid, int index, Move& out, std::string* why, SupportCache* cache = nullptr,
+                bool check_body = true) const;
   std::optional<Transition> expand(const Tables& tables, const TerrainMap& map, const TerrainIndex& summary,
                                    const FootState& from, int index, std::string* why) const;
 
@@ -120,6 +127,7 @@ class FootstepPlanner {
   PlannerOptions options_;
   EngineLimits limits_;
   HeuristicParams heuristic_;
+  BodyCore body_core_;   // the arms and every landing of the planar / T steps (heuristic.hpp)
   mutable std::mutex tables_mutex_;
   mutable std::shared_ptr<const Tables> tables_;   // rebuilt when options().cell / angle_bins change
 };

@@ -58,6 +58,9 @@ struct FootprintSupport {
 class TerrainIndex {
  public:
   explicit TerrainIndex(const TerrainMap& map, int tile = 8);
+  /// The index of another map, reusing this one's memory (fresh pages are costly: the planner
+  /// keeps one per thread).
+  void rebuild(const TerrainMap& map);
   /// Known-cell count, lowest and highest height in the cell box [x0, x1] x [y0, y1] when the box
   /// has no relief (all known cells equal); nullopt when it has (or the box leaves the map).
   std::optional<FootprintSupport> uniform_box(int x0, int y0, int x1, int y1) const;
@@ -71,12 +74,12 @@ class TerrainIndex {
   /// Adds the known cells ix0..ix1 of row iy to `out` (top, bottom, known) with per-row block
   /// extrema: a row span costs a few reads instead of one per cell.
   void add_row_span(int iy, int ix0, int ix1, FootprintSupport& out) const;
-  const TerrainMap& map() const { return map_; }
+  const TerrainMap& map() const { return *map_; }
 
  private:
   static constexpr int kRowBlock = 8;
   static constexpr int kDilation = 2;   // near_top_: maxima over (2 kDilation + 1)^2 tiles
-  const TerrainMap& map_;
+  const TerrainMap* map_;
   int tile_, tiles_x_, tiles_y_, row_blocks_;
   std::vector<double> sum_, sum_sq_;
   std::vector<int> count_;
@@ -85,7 +88,7 @@ class TerrainIndex {
   std::vector<float> tile_top_, near_top_, coarse_top_;
   std::vector<float> block_top_, block_bottom_;   // per row and block of kRowBlock cells (+-inf: none known)
   std::vector<int> row_known_;                     // per row, prefix counts of known cells
-  size_t at(int x, int y) const { return static_cast<size_t>(y) * (map_.width + 1) + x; }
+  size_t at(int x, int y) const { return static_cast<size_t>(y) * (map_->width + 1) + x; }
 };
 
 /// Heights under the foot box (EngineLimits::foot_*) grown by `grow` on each side.
