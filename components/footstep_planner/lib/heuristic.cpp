@@ -132,6 +132,42 @@ std::vector<float> window_filter(const std::vector<float>& in, int nx, int ny, i
   return out;
 }
 
+/// Calls relax(j, step) for each 8-neighbour j of coarse cell i that an edge of the Dijkstra
+/// heuristic reaches (5.3.4): step is the centre distance, plus elevation_cost where the height
+/// changes; no edge beyond max_step_height (none at all when the set cannot change height).
+/// Unknown cells are free.
+template <class Relax>
+void for_each_edge(int nx, int ny, int i, const std::vector<float>& top, double cell, const HeuristicParams& params,
+                   Relax&& relax) {
+  const int cx = i % nx, cy = i / nx;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (!dx && !dy) continue;
+      const int x = cx + dx, y = cy + dy;
+      if (x < 0 || y < 0 || x >= nx || y >= ny) continue;
+      const int j = y * nx + x;
+      const float a = top[i], b = top[j];
+      const double dh = (std::isnan(a) || std::isnan(b)) ? 0.0 : std::abs(a - b);   // unknown: free
+      double step = cell * std::hypot(dx, dy);
+      if (dh > params.level) {
+        if (!params.can_change_height || dh > params.max_step_height) continue;
+        step += params.elevation_cost;
+      }
+      relax(j, step);
+    }
+}
+
+/// Calls seed(i) for each coarse cell whose centre lies within the goal region (grown by half a cell).
+template <class Seed>
+void for_each_goal_cell(int nx, int ny, double origin_x, double origin_y, double cell, double goal_x, double goal_y,
+                        double tolerance, Seed&& seed) {
+  for (int cy = 0; cy < ny; ++cy)
+    for (int cx = 0; cx < nx; ++cx) {
+      const double x = origin_x + (cx + 0.5) * cell, y = origin_y + (cy + 0.5) * cell;
+      if (std::hypot(x - goal_x, y - goal_y) <= tolerance + 0.5 * cell) seed(cy * nx + cx);
+    }
+}
+
 }  // namespace
 
 DijkstraHeuristic::DijkstraHeuristic(const TerrainMap& map, double goal_x, double goal_y, double tolerance,
@@ -157,38 +193,21 @@ DijkstraHeuristic::DijkstraHeuristic(const TerrainMap& map, double goal_x, doubl
   cost_.assign(top.size(), inf);
   using Item = std::pair<float, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  for (int cy = 0; cy < ny_; ++cy)
-    for (int cx = 0; cx < nx_; ++cx) {
-      const double x = origin_x_ + (cx + 0.5) * cell, y = origin_y_ + (cy + 0.5) * cell;
-      if (std::hypot(x - goal_x, y - goal_y) <= tolerance + 0.5 * cell) {
-        cost_[static_cast<size_t>(cy) * nx_ + cx] = 0;
-        open.push({0.f, cy * nx_ + cx});
-      }
-    }
+  for_each_goal_cell(nx_, ny_, origin_x_, origin_y_, cell, goal_x, goal_y, tolerance, [&](int i) {
+    cost_[i] = 0;
+    open.push({0.f, i});
+  });
   while (!open.empty()) {
     const auto [c, i] = open.top();
     open.pop();
     if (c > cost_[i]) continue;
-    const int cx = i % nx_, cy = i / nx_;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (!dx && !dy) continue;
-        const int x = cx + dx, y = cy + dy;
-        if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
-        const int j = y * nx_ + x;
-        const float a = top[i], b = top[j];
-        const double dh = (std::isnan(a) || std::isnan(b)) ? 0.0 : std::abs(a - b);   // unknown: free
-        double step = cell * std::hypot(dx, dy);
-        if (dh > params.level) {
-          if (!params.can_change_height || dh > params.max_step_height) continue;
-          step += params.elevation_cost;
-        }
-        const float next = static_cast<float>(c + step);
-        if (next < cost_[j]) {
-          cost_[j] = next;
-          open.push({next, j});
-        }
+    for_each_edge(nx_, ny_, i, top, cell, params, [&, c = c](int j, double step) {
+      const float next = static_cast<float>(c + step);
+      if (next < cost_[j]) {
+        cost_[j] = next;
+        open.push({next, j});
       }
+    });
   }
   if (core && !core->empty() && heading_bins > 0 && heading_bins <= 64) {
     bins_ = heading_bins;
@@ -328,43 +347,25 @@ void DijkstraHeuristic::search_intervals(const std::vector<float>& top, const He
     for (int k = first_interval_[i]; k < first_interval_[i + 1]; ++k) cell_of_node[k] = static_cast<int>(i);
   using Item = std::pair<float, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  for (int cy = 0; cy < ny_; ++cy)
-    for (int cx = 0; cx < nx_; ++cx) {
-      const double x = origin_x_ + (cx + 0.5) * cell_, y = origin_y_ + (cy + 0.5) * cell_;
-      if (std::hypot(x - goal_x, y - goal_y) > tolerance + 0.5 * cell_) continue;
-      const size_t i = static_cast<size_t>(cy) * nx_ + cx;
-      for (int k = first_interval_[i]; k < first_interval_[i + 1]; ++k) {
-        intervals_[k].cost = 0;
-        open.push({0.f, k});
-      }
+  for_each_goal_cell(nx_, ny_, origin_x_, origin_y_, cell_, goal_x, goal_y, tolerance, [&](int i) {
+    for (int k = first_interval_[i]; k < first_interval_[i + 1]; ++k) {
+      intervals_[k].cost = 0;
+      open.push({0.f, k});
     }
+  });
   while (!open.empty()) {
     const auto [c, k] = open.top();
     open.pop();
     if (c > intervals_[k].cost) continue;
-    const int i = cell_of_node[k];
-    const int cx = i % nx_, cy = i / nx_;
     const uint64_t bins = intervals_[k].bins;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (!dx && !dy) continue;
-        const int x = cx + dx, y = cy + dy;
-        if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
-        const int j = y * nx_ + x;
-        const float a = top[i], b = top[j];
-        const double dh = (std::isnan(a) || std::isnan(b)) ? 0.0 : std::abs(a - b);
-        double step = cell_ * std::hypot(dx, dy);
-        if (dh > params.level) {
-          if (!params.can_change_height || dh > params.max_step_height) continue;
-          step += params.elevation_cost;
+    for_each_edge(nx_, ny_, cell_of_node[k], top, cell_, params, [&, c = c](int j, double step) {
+      const float next = static_cast<float>(c + step);
+      for (int m = first_interval_[j]; m < first_interval_[j + 1]; ++m)
+        if ((intervals_[m].bins & bins) && next < intervals_[m].cost) {
+          intervals_[m].cost = next;
+          open.push({next, m});
         }
-        const float next = static_cast<float>(c + step);
-        for (int m = first_interval_[j]; m < first_interval_[j + 1]; ++m)
-          if ((intervals_[m].bins & bins) && next < intervals_[m].cost) {
-            intervals_[m].cost = next;
-            open.push({next, m});
-          }
-      }
+    });
   }
 }
 
