@@ -227,7 +227,7 @@ nav::FootstepExecutorOptions read_footstep_options(humanav::runtime::Params& p) 
   o.plan_timeout_s = p.get_in_range("footsteps.plan_timeout_s", o.plan_timeout_s, 0.5, 600.0, "s to wait for a footstep plan");
   o.max_deviation = p.get_in_range("footsteps.max_deviation", o.max_deviation, 0.001, 0.5, "m a stance sole may be off its plan (planar)");
   o.max_special_deviation = p.get_in_range("footsteps.max_special_deviation", o.max_special_deviation, 0.001, 0.5,
-                                           "m before a T-step and step-over / onto / down");
+                                           "m before a T-step, or a step-over / onto / down from a planar stance");
   if (auto why = nav::validate(o); !why.empty()) throw humanav::runtime::ParamError("footsteps", why);
   return o;
 }

@@ -197,7 +197,7 @@ std::optional<std::string> FootstepExecutor::why_replan() const {
   // From the T posture only the special action can follow (5.4), and a new plan starts from feet
   // side by side: the special action goes on (send_chunk re-aims its lead), and an invalidation
   // of the plan is acted on after it.
-  if (next_ > 0 && plan_[next_ - 1].action == StepAction::t_step) return std::nullopt;
+  if (in_t_posture()) return std::nullopt;
   if (!invalidated_.empty()) return invalidated_;
   if (next_ == 0) return std::nullopt;   // the plan starts from the feet as they stood when it was asked for
   const PlanStep& next = plan_[next_];
@@ -307,21 +307,18 @@ ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out) {
         const Pose2 wanted = outward(s.foot, f.displacement), inside = clamped(range, wanted);
         const bool small = std::hypot(wanted.x - inside.x, wanted.y - inside.y) <= options_.max_limit_clamp &&
                            std::abs(wanted.theta - inside.theta) <= 2 * options_.max_limit_clamp;
-        const bool from_t_posture = next_ > 0 && plan_[next_ - 1].action == StepAction::t_step;
-        if (!small && from_t_posture) {
+        if (!small && in_t_posture()) {
           // The measured T stance is too far off to re-aim from (more likely a jump of the
           // measurement than of the foot): the special action as planned relative to the T.
           f.displacement = geometry::relative(plan_[next_ - 1].pose, s.pose);
           out.notes.push_back("the measured T stance is off its plan beyond the " + std::string(step_action_name(s.action)) +
                               "'s limits (" + *bad + "): the planned relative step instead");
-          cmd.steps.push_back(f);
-          continue;
-        }
-        if (!small && (s.action != StepAction::planar || next_ == 0)) {
+        } else if (!small && (s.action != StepAction::planar || next_ == 0)) {
           invalidated_ = "the corrected " + std::string(step_action_name(s.action)) + " is outside the controller's limits: " + *bad;
           return decide(std::move(out));
+        } else {
+          f.displacement = outward(s.foot, inside);   // the mirror is its own inverse
         }
-        f.displacement = outward(s.foot, inside);   // the mirror is its own inverse
       }
     }
     cmd.steps.push_back(f);

@@ -149,6 +149,8 @@ class FootstepExecutor {
   ExecutorOutput square_up(ExecutorOutput out);
   ExecutorOutput fail(const std::string& why, ExecutorOutput out = {});
   std::optional<std::string> why_replan() const;
+  /// The last executed step was a T-step: only its special action can follow (5.4).
+  bool in_t_posture() const { return next_ > 0 && plan_[next_ - 1].action == StepAction::t_step; }
   bool feet_together() const;
   bool at_goal() const;
   double look_centre() const;
