@@ -97,6 +97,14 @@ class Harness {
   bool measure = true;
 };
 
+/// From feet side by side at the origin: a T-step of the left foot, then the step-over (right lead,
+/// left trail) landing 27 cm ahead.
+std::vector<nav::PlanStep> step_over_plan() {
+  return {{Foot::left, {0.05, 0.06, M_PI / 2}, 0, nav::StepAction::t_step, 0},
+          {Foot::right, {0.27, -0.0475, 0}, 0, nav::StepAction::over, 0},
+          {Foot::left, {0.27, 0.0475, 0}, 0, nav::StepAction::over, 0}};
+}
+
 nav::GoalSpec goal_at(double x, double y = 0, uint32_t id = 1) {
   nav::GoalSpec g;
   g.id = id;
@@ -192,10 +200,7 @@ TEST(FootstepExecutor, StopsAfterATStepAndAimsTheStepOverFromTheMeasuredTStance)
   Harness h;
   h.handle(h.executor.on_goal(goal_at(0.5)));
   h.run(6.0);
-  std::vector<nav::PlanStep> plan(3);
-  plan[0] = {Foot::left, {0.05, 0.06, M_PI / 2}, 0, nav::StepAction::t_step, 0};
-  plan[1] = {Foot::right, {0.27, -0.0475, 0}, 0, nav::StepAction::over, 0};
-  plan[2] = {Foot::left, {0.27, 0.0475, 0}, 0, nav::StepAction::over, 0};
+  const std::vector<nav::PlanStep> plan = step_over_plan();
   h.robot.slip = {0.004, 0.008, 0.04};   // the T-step lands 9 mm and 2.3 deg off its plan
   h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
   h.run(0.01);                            // the robot executes the T-step
@@ -222,10 +227,7 @@ TEST(FootstepExecutor, FromATStanceFarOffItsPlanTheStepOverFollowsThePlanRelativ
   Harness h;
   h.handle(h.executor.on_goal(goal_at(0.5)));
   h.run(6.0);
-  std::vector<nav::PlanStep> plan(3);
-  plan[0] = {Foot::left, {0.05, 0.06, M_PI / 2}, 0, nav::StepAction::t_step, 0};
-  plan[1] = {Foot::right, {0.27, -0.0475, 0}, 0, nav::StepAction::over, 0};
-  plan[2] = {Foot::left, {0.27, 0.0475, 0}, 0, nav::StepAction::over, 0};
+  const std::vector<nav::PlanStep> plan = step_over_plan();
   h.robot.slip = {-0.03, 0.0, 0.0};   // the T stance measured 3 cm short: the lead would need 25 cm
   h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
   h.run(0.01);                         // the robot executes the T-step
@@ -248,11 +250,8 @@ TEST(FootstepExecutor, AnInvalidationInTheTPostureIsActedOnAfterTheSpecialAction
   Harness h;
   h.handle(h.executor.on_goal(goal_at(0.5)));
   h.run(6.0);
-  std::vector<nav::PlanStep> plan(4);
-  plan[0] = {Foot::left, {0.05, 0.06, M_PI / 2}, 0, nav::StepAction::t_step, 0};
-  plan[1] = {Foot::right, {0.27, -0.0475, 0}, 0, nav::StepAction::over, 0};
-  plan[2] = {Foot::left, {0.27, 0.0475, 0}, 0, nav::StepAction::over, 0};
-  plan[3] = {Foot::right, {0.35, -0.0475, 0}, 0, nav::StepAction::planar, 0};
+  std::vector<nav::PlanStep> plan = step_over_plan();
+  plan.push_back({Foot::right, {0.35, -0.0475, 0}, 0, nav::StepAction::planar, 0});
   const uint32_t first = h.requests.at(0).id;
   h.handle(h.executor.on_plan(first, plan));
   h.run(0.01);                                      // the T-step
