@@ -1,4 +1,5 @@
 #include <humanav/footstep_planner/planner.hpp>
+#include <humanav/footstep_planner/start_pose.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -453,16 +454,9 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
   if (auto bad = standing_problem(map, start, &start_z)) return finish(PlanStatus::start_invalid, "start in collision: " + *bad);
   // The goal is a region (its position tolerance): it is unusable only if the robot can stand
   // nowhere in it - a far goal seen through a noisy depth camera often fails at its exact pose.
-  if (auto bad = standing_problem(map, goal)) {
-    bool somewhere = false;
-    const double tol = options_.goal_position_tolerance;
-    for (int i = -2; i <= 2 && !somewhere; ++i)
-      for (int j = -2; j <= 2 && !somewhere; ++j)
-        if (std::hypot(i, j) * tol / 2 <= tol)
-          somewhere = !standing_problem(map, Pose2{goal.x + i * tol / 2, goal.y + j * tol / 2, goal.theta});
-    if (!somewhere) return finish(PlanStatus::goal_invalid, "goal unusable: " + *bad + " (and nowhere within its tolerance)");
-  }
   const double tol = options_.goal_position_tolerance;
+  if (auto bad = standing_problem(map, goal); bad && !nearest_standable_start(*this, map, goal, tol, tol / 2))
+    return finish(PlanStatus::goal_invalid, "goal unusable: " + *bad + " (and nowhere within its tolerance)");
   const bool body_aware = options_.heuristic == HeuristicKind::dijkstra && options_.body_aware_heuristic;
   const DijkstraHeuristic dijkstra(map, goal.x, goal.y, tol, heuristic_, options_.dijkstra_cell,
                                    body_aware ? &body_core_ : nullptr, options_.heuristic_heading_bins);

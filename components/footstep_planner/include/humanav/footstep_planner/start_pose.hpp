@@ -18,7 +18,8 @@ struct StartShift {
 
 /// The nearest centre within `max_shift` of `centre` (same heading, on a `step` grid) where the
 /// robot can stand on `map` (FootstepPlanner::standing_problem); `centre` itself when it can;
-/// nullopt when nowhere within max_shift.
+/// nullopt when nowhere within max_shift. The planner also asks it whether a goal region (its
+/// position tolerance) holds a stance at all.
 std::optional<StartShift> nearest_standable_start(const FootstepPlanner& planner, const TerrainMap& map,
                                                   const Pose2& centre, double max_shift, double step = 0.005);
 
