@@ -188,7 +188,7 @@ struct FootstepNode {
       terrain = fsp::TerrainMap::from(humanav::grid::covering(*terrain, x0, y0, x1, y1));
     Pose2 start = *pose;
     if (const auto refused = planner->standing_problem(*terrain, start)) {
-      const auto shifted = fsp::nearest_standable_start(*planner, *terrain, start, max_start_shift);
+      const auto shifted = fsp::nearest_standable_centre(*planner, *terrain, start, max_start_shift);
       if (shifted) {
         component.log().info("goal {}: the map refuses the stance ({}); planning from {:.1f} cm beside it", goal_id,
                              *refused, 100 * shifted->distance);

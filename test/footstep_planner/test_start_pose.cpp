@@ -1,4 +1,4 @@
-// nearest_standable_start: a stance the map refuses (the pose estimate and the heightmap disagree
+// nearest_standable_centre: a stance the map refuses (the pose estimate and the heightmap disagree
 // by a centimetre at a bar) starts the plan from the nearest stance the map accepts.
 #include <humanav/footstep_planner/ihm_generator.hpp>
 #include <humanav/footstep_planner/start_pose.hpp>
@@ -32,7 +32,7 @@ Pose2 toes_into_bar(const FootstepPlanner& planner, double overlap) {
 
 TEST(StartPose, AStanceTheMapAcceptsStaysWhereItIs) {
   const FootstepPlanner planner(ActionSet::nao(), ihms());
-  const auto s = nearest_standable_start(planner, bar_map(), {0.3, 0.5, 0.0}, 0.03);
+  const auto s = nearest_standable_centre(planner, bar_map(), {0.3, 0.5, 0.0}, 0.03);
   ASSERT_TRUE(s);
   EXPECT_EQ(s->distance, 0.0);
   EXPECT_EQ(s->centre.x, 0.3);
@@ -43,7 +43,7 @@ TEST(StartPose, ToesOverTheBarEdgeMoveBackJustClearOfIt) {
   const TerrainMap map = bar_map();
   const Pose2 estimated = toes_into_bar(planner, 0.01);
   ASSERT_TRUE(planner.standing_problem(map, estimated)) << "the test needs a refused stance";
-  const auto s = nearest_standable_start(planner, map, estimated, 0.03);
+  const auto s = nearest_standable_centre(planner, map, estimated, 0.03);
   ASSERT_TRUE(s);
   EXPECT_FALSE(planner.standing_problem(map, s->centre));
   EXPECT_LT(s->centre.x, estimated.x);                 // away from the bar
@@ -55,6 +55,6 @@ TEST(StartPose, ToesOverTheBarEdgeMoveBackJustClearOfIt) {
 TEST(StartPose, NothingWithinTheShiftIsNullopt) {
   const FootstepPlanner planner(ActionSet::nao(), ihms());
   const TerrainMap map = bar_map();
-  EXPECT_FALSE(nearest_standable_start(planner, map, toes_into_bar(planner, 0.02), 0.005));
-  EXPECT_FALSE(nearest_standable_start(planner, map, {0.62, 0.5, 0.0}, 0.03));   // astride the bar
+  EXPECT_FALSE(nearest_standable_centre(planner, map, toes_into_bar(planner, 0.02), 0.005));
+  EXPECT_FALSE(nearest_standable_centre(planner, map, {0.62, 0.5, 0.0}, 0.03));   // astride the bar
 }

@@ -455,7 +455,7 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
   // The goal is a region (its position tolerance): it is unusable only if the robot can stand
   // nowhere in it - a far goal seen through a noisy depth camera often fails at its exact pose.
   const double tol = options_.goal_position_tolerance;
-  if (auto bad = standing_problem(map, goal); bad && !nearest_standable_start(*this, map, goal, tol, tol / 2))
+  if (auto bad = standing_problem(map, goal); bad && !nearest_standable_centre(*this, map, goal, tol, tol / 2))
     return finish(PlanStatus::goal_invalid, "goal unusable: " + *bad + " (and nowhere within its tolerance)");
   const bool body_aware = options_.heuristic == HeuristicKind::dijkstra && options_.body_aware_heuristic;
   const DijkstraHeuristic dijkstra(map, goal.x, goal.y, tol, heuristic_, options_.dijkstra_cell,

@@ -6,7 +6,7 @@
 
 namespace humanav::footstep_planner {
 
-std::optional<StartShift> nearest_standable_start(const FootstepPlanner& planner, const TerrainMap& map,
+std::optional<StartShift> nearest_standable_centre(const FootstepPlanner& planner, const TerrainMap& map,
                                                   const Pose2& centre, double max_shift, double step) {
   if (!planner.standing_problem(map, centre)) return StartShift{centre, 0.0};
   if (!(step > 0) || !(max_shift >= step)) return std::nullopt;

@@ -20,7 +20,7 @@ struct StartShift {
 /// robot can stand on `map` (FootstepPlanner::standing_problem); `centre` itself when it can;
 /// nullopt when nowhere within max_shift. The planner also asks it whether a goal region (its
 /// position tolerance) holds a stance at all.
-std::optional<StartShift> nearest_standable_start(const FootstepPlanner& planner, const TerrainMap& map,
+std::optional<StartShift> nearest_standable_centre(const FootstepPlanner& planner, const TerrainMap& map,
                                                   const Pose2& centre, double max_shift, double step = 0.005);
 
 }  // namespace humanav::footstep_planner
