@@ -31,6 +31,8 @@ hm::HeightmapOptions read_options(humanav::runtime::Params& p) {
                                             "sigma_z = k d^2 (Khoshelham and Oude Elberink: 1.425e-3)");
   f.drift_per_metre = p.get_in_range("drift_per_metre", f.drift_per_metre, 0.0, 1.0,
                                      "m of pose drift per metre walked: old cells' variance grows by it (0: off)");
+  f.surface_gap = p.get_in_range("surface_gap", f.surface_gap, 0.0, 1.0,
+                                 "m: a measurement this far from a cell's height is another surface; the higher is kept (0: off)");
   const auto limit = p.get("limit", std::vector<double>{f.limit[0], f.limit[1], f.limit[2], f.limit[3]},
                            "[xmin, ymin, xmax, ymax] m the map may grow to (0.75 MB per m^2 at 4 mm)");
   if (limit.size() != 4) throw humanav::runtime::ParamError("limit", "needs four numbers [xmin, ymin, xmax, ymax]");

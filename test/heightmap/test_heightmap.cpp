@@ -68,6 +68,31 @@ TEST(HeightFilter, AfterWalkingTheOldMeasurementCountsLess) {
   EXPECT_NEAR(plain.grid().heights[c], 0.11, 1e-6);
 }
 
+TEST(HeightFilter, AnOverhangSeenAboveTheFloorKeepsTheHigherSurface) {
+  // Floor seen under an overhang, then the overhang's top (0.40 m) from a raised view, then the
+  // floor again: the cell stays at the top; plain Kalman fusion (surface_gap 0) averages them.
+  const auto observe = [](hm::HeightFilter& f) {
+    f.insert(points({{0.005f, 0.005f, 0.0f}}), {0.6f});
+    f.insert(points({{0.005f, 0.005f, 0.40f}}), {1.0f});
+    return f.insert(points({{0.005f, 0.005f, 0.0f}}), {0.6f});
+  };
+  hm::HeightFilter gated(small_map());
+  const auto last = observe(gated);
+  EXPECT_EQ(last.below_surface, 1u);
+  EXPECT_FLOAT_EQ(*gated.grid().height_at(0.005, 0.005), 0.40f);
+  hm::HeightFilterOptions off = small_map();
+  off.surface_gap = 0;
+  hm::HeightFilter fused(off);
+  observe(fused);
+  EXPECT_LT(*fused.grid().height_at(0.005, 0.005), 0.2f);
+  // Within the gap it is one surface: fused by (5.2).
+  hm::HeightFilter same(small_map());
+  same.insert(points({{0.005f, 0.005f, 0.10f}}), {1.0f});
+  const auto near = same.insert(points({{0.005f, 0.005f, 0.12f}}), {1.0f});
+  EXPECT_EQ(near.cells_raised + near.below_surface, 0u);
+  EXPECT_NEAR(*same.grid().height_at(0.005, 0.005), 0.11, 1e-6);
+}
+
 TEST(HeightFilter, TheHighestPointOfACellIsItsMeasurement) {
   hm::HeightFilter f(small_map());
   auto s = f.insert(points({{0.001f, 0.001f, 0.02f}, {0.009f, 0.009f, 0.07f}, {0.005f, 0.002f, 0.04f}}), {1, 1, 1});

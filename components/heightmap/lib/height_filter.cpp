@@ -22,6 +22,7 @@ std::string validate(const HeightFilterOptions& o) {
   if (!(o.resolution >= 0.001) || !(o.resolution <= 1.0)) return "resolution must be in [0.001, 1] m";
   if (!(o.sigma_per_square_metre > 0) || !(o.min_sigma > 0)) return "sigma_per_square_metre and min_sigma must be positive";
   if (!(o.drift_per_metre >= 0)) return "drift_per_metre must be >= 0";
+  if (!(o.surface_gap >= 0)) return "surface_gap must be >= 0 (0: off)";
   if (!o.limit.allFinite() || !(o.limit[2] > o.limit[0]) || !(o.limit[3] > o.limit[1]))
     return "limit must be [xmin, ymin, xmax, ymax] with max > min";
   const double cells = (o.limit[2] - o.limit[0]) * (o.limit[3] - o.limit[1]) / (o.resolution * o.resolution);
@@ -64,6 +65,13 @@ void HeightFilter::grow_to(double xmin, double ymin, double xmax, double ymax) {
   grid_ = std::move(g);
   scratch_.assign(grid_.cells(), kNone);
   scratch_range_.assign(grid_.cells(), 0.f);
+}
+
+/// +1: z is a surface above the belief N(h, var_h), -1: below it, 0: the same surface (surface_gap).
+int HeightFilter::other_surface(double h, double var_h, double z, double var_z) const {
+  if (options_.surface_gap <= 0) return 0;
+  const double gap = std::max(options_.surface_gap, 3 * std::sqrt(var_h + var_z));
+  return z > h + gap ? 1 : z < h - gap ? -1 : 0;
 }
 
 InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& ranges, double walked) {
@@ -116,6 +124,15 @@ InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, c
       continue;
     }
     const double h = grid_.heights[c], var_c = grid_.variances[c] + std::pow(options_.drift_per_metre * since, 2);   // prediction
+    if (const int side = other_surface(h, var_c, z, var_z); side > 0) {
+      grid_.heights[c] = static_cast<float>(z);
+      grid_.variances[c] = static_cast<float>(var_z);
+      ++s.cells_raised;
+      continue;
+    } else if (side < 0) {
+      ++s.below_surface;
+      continue;
+    }
     grid_.heights[c] = static_cast<float>((var_z * h + var_c * z) / (var_c + var_z));   // (5.2)
     grid_.variances[c] = static_cast<float>(var_z * var_c / (var_c + var_z));          // (5.3)
   }

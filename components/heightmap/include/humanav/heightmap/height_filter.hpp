@@ -36,6 +36,13 @@ struct HeightFilterOptions {
   // eq. 5.2 as printed; on the bar scenario 0.01 made the map behind the bar noisier, since the
   // newest cloud's per-cell maxima then go in nearly unaveraged).
   double drift_per_metre = 0.0;
+  // Two surfaces in one cell: a measurement more than surface_gap (and 3 sigma) away from the
+  // belief is not the same surface seen again but another one in the same column - the top of
+  // an overhang above floor seen beneath it, or floor seen under a known top. The cell keeps the
+  // higher surface (a heightmap is the top of what is there, 5.2: z_c is the maximum z): a higher
+  // one replaces the belief, a lower one is not fused. Without this the Kalman rule averages a
+  // 0.40 m box top with the floor under its overhang into a height the arms pass over. 0: off.
+  double surface_gap = 0.03;
 };
 
 /// Why the options are unusable (empty when fine).
@@ -44,6 +51,7 @@ std::string validate(const HeightFilterOptions& options);
 struct InsertStats {
   size_t points = 0, used = 0, outside_limit = 0, not_finite = 0;
   size_t cells_updated = 0, cells_new = 0;
+  size_t cells_raised = 0, below_surface = 0;   // surface_gap: a higher surface replaced the belief / a lower one not fused
   double seconds = 0;                        // thread CPU time of the update
 };
 
@@ -63,6 +71,7 @@ class HeightFilter {
  private:
   void grow_to(double xmin, double ymin, double xmax, double ymax);
   double sigma_z(float range) const;
+  int other_surface(double h, double var_h, double z, double var_z) const;
 
   HeightFilterOptions options_;
   grid::HeightGrid grid_;
