@@ -94,9 +94,10 @@ struct DepthOdometryNode {
       component.log().warn("alignment not used, odometry for this step: {}", s.fallback);
     else
       component.log().info("aligned {} points ({} ground removed) to {} points of the last {} clouds in {:.0f} ms, {:.0f} % overlap, "
-                           "{} of 3 planar directions unconstrained (odometry kept): torso ({:.3f}, {:.3f}) yaw {:.1f} deg",
+                           "{} of 4 directions (x, y, z, yaw) unconstrained (odometry kept): torso ({:.3f}, {:.3f}) yaw {:.1f} deg, correction z {:+.1f} mm",
                            s.aligned_points, s.ground_points, s.model_points, s.model_clouds, 1e3 * (s.alignment.seconds + s.prepare_seconds), 100 * s.alignment.overlap,
-                           s.alignment.degenerate_directions, p.x(), p.y(), humanav::geometry::yaw_of(s.estimate) * 180 / M_PI);
+                           s.alignment.degenerate_directions, p.x(), p.y(), humanav::geometry::yaw_of(s.estimate) * 180 / M_PI,
+                           1e3 * s.correction.translation().z());
   }
 
   void publish(const dodo::OdometryStep& s) {

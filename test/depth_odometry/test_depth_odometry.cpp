@@ -113,6 +113,23 @@ TEST_F(Fixture, ABarAloneLeavesSlidingAlongItToOdometry) {
   EXPECT_NEAR(steps[0].estimate.translation().y(), 0.02, 0.003);   // along it: odometry's
 }
 
+TEST_F(Fixture, WallsWithoutTopsLeaveTheHeightToOdometry) {
+  // Tall walls only (a passage): with the floor removed nothing horizontal is left, so GICP
+  // cannot measure z; the remapping keeps odometry's height while walls fix x, y and yaw.
+  test::SyntheticWorld walls;
+  walls.boxes = {{{0.9, -1.0, 0}, {1.0, 1.0, 1.0}}, {{0.3, 0.45, 0}, {0.9, 0.55, 1.0}}};
+  dodo::DepthOdometry d(model);
+  ASSERT_EQ(stop(d, kSecond, walls, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
+  const Pose3 truth = standing(0.15, 0.0, 0), odom = standing(0.17, 0.015, 0);
+  auto steps = stop(d, 4 * kSecond, walls, odom, truth);
+  ASSERT_EQ(steps.size(), 1u);
+  ASSERT_TRUE(steps[0].aligned) << steps[0].fallback;
+  EXPECT_GE(steps[0].alignment.degenerate_directions, 1);
+  EXPECT_NEAR(steps[0].estimate.translation().x(), 0.15, 0.006);   // the walls fix x and y
+  EXPECT_NEAR(steps[0].estimate.translation().y(), 0.0, 0.006);
+  EXPECT_NEAR(steps[0].estimate.translation().z(), odom.translation().z(), 0.001);   // z: odometry's
+}
+
 TEST_F(Fixture, AFeaturelessFloorFallsBackToOdometryAndSaysWhy) {
   dodo::DepthOdometry d(model);
   const test::SyntheticWorld floor_only;

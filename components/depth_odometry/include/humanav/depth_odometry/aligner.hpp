@@ -44,7 +44,7 @@ struct AlignerOptions {
   double max_inlier_rms = 0.014;             // m: RMS distance of the overlapping points
   // Degeneracy-aware solution remapping (Zhang, Kaess and Singh, ICRA 2016): a scene that does not
   // constrain every direction (a bar or a step edge alone leaves sliding along it free) lets GICP
-  // drift in that direction on noise. Planar directions (x, y, yaw) of the point-to-plane
+  // drift in that direction on noise. The directions x, y, z and yaw of the point-to-plane
   // information at the solution with an eigenvalue below degeneracy_ratio x the largest keep the
   // odometry guess.
   double degeneracy_ratio = 0.02;            // 0: off
@@ -74,7 +74,7 @@ struct Alignment {
   double overlap = 0;                        // fraction of aligned source points within inlier_distance
   double inlier_rms = 0;                     // m, their RMS distance
   double seconds = 0;                        // thread CPU time of the alignment
-  int degenerate_directions = 0;             // of x, y, yaw: kept at the guess (degeneracy_ratio)
+  int degenerate_directions = 0;             // of x, y, z, yaw: kept at the guess (degeneracy_ratio)
 };
 
 class Aligner {
