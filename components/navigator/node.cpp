@@ -220,6 +220,12 @@ nav::FootstepExecutorOptions read_footstep_options(humanav::runtime::Params& p) 
                                       "HeadPitch of the views (the RGB-D mount adds 30: thesis 5.5 50 down)");
   o.max_look_yaw = deg * p.get_in_range("footsteps.max_look_yaw_deg", o.max_look_yaw / deg, 0.0, 80.0,
                                         "the views' centre turns this far toward the next unknown area");
+  o.max_travel_look_yaw = deg * p.get_in_range("footsteps.max_travel_look_yaw_deg", o.max_travel_look_yaw / deg, 0.0, 100.0,
+                                               "walking sideways, the views' centre turns this far along the way");
+  o.raised_head_pitch = deg * p.get_in_range("footsteps.raised_head_pitch_deg", o.raised_head_pitch / deg, -38.0, 29.0,
+                                             "HeadPitch of the raised views beside tall obstacles (every other stop)");
+  o.raise_above = p.get_in_range("footsteps.raise_above", o.raise_above, 0.01, 1.0,
+                                 "m above the plan's landings: a cell this high near the path asks for raised views");
   o.settle_s = p.get_in_range("footsteps.settle_s", o.settle_s, 0.01, 5.0, "s standing before the head turns");
   o.hold_s = p.get_in_range("footsteps.hold_s", o.hold_s, 0.01, 5.0, "s the head holds each view");
   o.update_timeout_s = p.get_in_range("footsteps.update_timeout_s", o.update_timeout_s, 0.1, 60.0,

@@ -317,6 +317,82 @@ TEST(FootstepExecutor, TurnsTheViewsTowardUnknownTerrainAlongThePlan) {
   EXPECT_NEAR(h.heads[before].yaw - h.heads[before + 1].yaw, 2 * o.view_yaw, 1e-9);
 }
 
+TEST(FootstepExecutor, WalkingSidewaysTheViewsLookAlongTheWay) {
+  nav::FootstepExecutorOptions o;
+  Harness h(o);
+  auto map = std::make_shared<humanav::grid::HeightGrid>(humanav::grid::HeightGrid::unknown(0.01, -1, -1, 200, 200));
+  std::fill(map->heights.begin(), map->heights.end(), 0.0f);   // all known: no unknown area to look at
+  std::fill(map->variances.begin(), map->variances.end(), 1e-4f);
+  h.map = map;
+  h.executor.on_heightmap(0, map);
+  h.handle(h.executor.on_goal(goal_at(0, 0.5)));
+  h.run(6.0);
+  // Sideways to the left, 8 cm per step pair, facing ahead (+x).
+  std::vector<nav::PlanStep> plan;
+  for (int i = 0; i < 20; ++i) {
+    const Foot f = i % 2 ? Foot::right : Foot::left;
+    plan.push_back({f, {0, 0.05 * (i / 2 + 1) + (f == Foot::left ? 0.0475 : -0.0475), 0}, 0, nav::StepAction::planar, 0});
+  }
+  h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+  const size_t before = h.heads.size();
+  h.run(6.0);
+  ASSERT_GE(h.heads.size(), before + 2);
+  const double centre = 0.5 * (h.heads[before].yaw + h.heads[before + 1].yaw);
+  EXPECT_NEAR(centre, o.max_travel_look_yaw, 1e-9) << "the way goes left at 90 deg: the views turn as far as allowed";
+  // Forward plans keep looking straight ahead.
+  Harness ahead(o);
+  ahead.map = map;
+  ahead.executor.on_heightmap(0, map);
+  ahead.handle(ahead.executor.on_goal(goal_at(0.4)));
+  ahead.run(6.0);
+  ahead.handle(ahead.executor.on_plan(ahead.requests.at(0).id, straight_plan(8)));
+  ahead.run(12.0);
+  for (const auto& head : ahead.heads) EXPECT_LE(std::abs(head.yaw), o.view_yaw + 1e-9);
+}
+
+TEST(FootstepExecutor, RaisesEveryOtherStopsViewsBesideAnObstacleTallerThanItSteps) {
+  nav::FootstepExecutorOptions o;
+  Harness h(o);
+  // Floor, and a 12 cm block 0.15 m beside the straight path from x 0.3 on (a passage wall).
+  auto map = std::make_shared<humanav::grid::HeightGrid>(humanav::grid::HeightGrid::unknown(0.01, -1, -1, 200, 200));
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 200; ++x) {
+      const double wx = map->center_x(x), wy = map->center_y(y);
+      map->heights[map->index(x, y)] = wx > 0.3 && wy > 0.2 && wy < 0.4 ? 0.12f : 0.0f;
+      map->variances[map->index(x, y)] = 1e-4;
+    }
+  h.map = map;
+  h.executor.on_heightmap(0, map);
+  h.handle(h.executor.on_goal(goal_at(0.64)));
+  h.run(6.0);
+  ASSERT_EQ(h.heads.size(), 3u);
+  EXPECT_NEAR(h.heads[0].pitch, o.head_pitch, 1e-9) << "no plan yet: the thesis' low views";
+  h.handle(h.executor.on_plan(h.requests.at(0).id, straight_plan(8)));
+  const size_t before = h.heads.size();
+  h.run(20.0);
+  std::vector<double> pitches;   // per stop: left view, right view, back to the centre
+  for (size_t i = before; i + 2 < h.heads.size(); i += 3) {
+    EXPECT_EQ(h.heads[i].pitch, h.heads[i + 1].pitch) << "both views of a stop at one pitch";
+    pitches.push_back(h.heads[i].pitch);
+  }
+  ASSERT_GE(pitches.size(), 3u);
+  EXPECT_NEAR(pitches[0], o.raised_head_pitch, 1e-9);
+  EXPECT_NEAR(pitches[1], o.head_pitch, 1e-9) << "low again: the floor near the feet stays in view";
+  EXPECT_NEAR(pitches[2], o.raised_head_pitch, 1e-9);
+
+  // A 6 cm bar is stepped over: it needs no raised views.
+  Harness bar(o);
+  auto low = std::make_shared<humanav::grid::HeightGrid>(*map);
+  for (float& v : low->heights) v = v > 0 ? 0.06f : 0.0f;
+  bar.map = low;
+  bar.executor.on_heightmap(0, low);
+  bar.handle(bar.executor.on_goal(goal_at(0.64)));
+  bar.run(6.0);
+  bar.handle(bar.executor.on_plan(bar.requests.at(0).id, straight_plan(8)));
+  bar.run(12.0);
+  for (const auto& head : bar.heads) EXPECT_NEAR(head.pitch, o.head_pitch, 1e-9);
+}
+
 TEST(FootstepExecutor, FailsWithTheReason) {
   {
     Harness h;
@@ -397,5 +473,8 @@ TEST(FootstepExecutor, OptionsAreValidated) {
   EXPECT_NE(nav::validate(o), "");
   o = {};
   o.max_look_yaw = 1.9;
+  EXPECT_NE(nav::validate(o), "");
+  o = {};
+  o.raised_head_pitch = -45 * M_PI / 180;   // beyond HeadPitch's range
   EXPECT_NE(nav::validate(o), "");
 }

@@ -57,10 +57,16 @@ std::string validate(const FootstepExecutorOptions& o) {
   if (!(o.max_deviation > 0 && o.max_special_deviation > 0 && o.together_tolerance > 0)) return "tolerances must be positive";
   if (!(o.separation > 0.08 && o.separation < 0.2)) return "separation must be in (0.08, 0.2) m";
   if (o.max_plan_failures < 1) return "max_plan_failures must be >= 1";
+  if (!(o.raised_head_pitch >= -38.5 * M_PI / 180 && o.raised_head_pitch <= o.head_pitch))
+    return "raised_head_pitch must be within the head's range (>= -38.5 deg) and not below head_pitch";
+  if (!(o.raise_above > 0) || !(o.raise_reach >= 0)) return "raise_above must be positive and raise_reach >= 0";
+  if (!(o.max_travel_look_yaw >= 0 && o.max_travel_look_yaw + o.view_yaw < 2.0))
+    return "max_travel_look_yaw + view_yaw must stay within the head's yaw range (2.0 rad)";
+  if (!(o.travel_look_distance > 0) || !(o.sideways_bearing > 0)) return "travel_look_distance and sideways_bearing must be positive";
   return "";
 }
 
-FootstepExecutor::FootstepExecutor(const FootstepExecutorOptions& options) : options_(options) {}
+FootstepExecutor::FootstepExecutor(const FootstepExecutorOptions& options) : options_(options), look_pitch_(options.head_pitch) {}
 
 bool FootstepExecutor::active() const {
   return status_.state == NavState::planning || status_.state == NavState::executing || status_.state == NavState::replanning;
@@ -83,7 +89,7 @@ ExecutorOutput FootstepExecutor::fail(const std::string& why, ExecutorOutput out
   return set_state(NavState::failed, why, std::move(out));
 }
 
-HeadCommand FootstepExecutor::head(double yaw, double seconds) { return {++command_id_, yaw, options_.head_pitch, seconds}; }
+HeadCommand FootstepExecutor::head(double yaw, double seconds) { return {++command_id_, yaw, look_pitch_, seconds}; }
 
 ExecutorOutput FootstepExecutor::on_goal(const GoalSpec& goal, const std::string& invalid) {
   goal_ = goal;
@@ -107,7 +113,32 @@ ExecutorOutput FootstepExecutor::start_looking(ExecutorOutput out) {
   phase_since_ns_ = now_ns_;
   look_stage_ = 0;
   look_yaw_ = look_centre();
+  // Alternate raised and low views while a tall obstacle is beside the path: the low ones keep
+  // the floor near the feet in view (thesis 5.5), the raised ones see the obstacle's upper part.
+  const bool raise = !raised_last_ && tall_obstacle_ahead();
+  raised_last_ = raise;
+  look_pitch_ = raise ? options_.raised_head_pitch : options_.head_pitch;
+  if (raise) out.notes.push_back("an obstacle beside the path is higher than the robot steps: raised views at this stop");
   return out;
+}
+
+/// A known cell within raise_reach of a planned landing (within look_ahead) that is raise_above
+/// higher than the highest landing considered: something the body passes beside, not on.
+bool FootstepExecutor::tall_obstacle_ahead() const {
+  if (!feet_ || !map_ || !have_plan_ || next_ >= plan_.size()) return false;
+  const Pose2 c = feet_->centre();
+  size_t end = next_;
+  double top = next_ > 0 ? plan_[next_ - 1].z : plan_[next_].z;
+  while (end < plan_.size() && std::hypot(plan_[end].pose.x - c.x, plan_[end].pose.y - c.y) <= options_.look_ahead)
+    top = std::max(top, plan_[end++].z);
+  const double limit = top + options_.raise_above, step = 2 * map_->resolution, r = options_.raise_reach;
+  for (size_t i = next_; i < end; ++i) {
+    const Pose2& p = plan_[i].pose;
+    for (double y = p.y - r; y <= p.y + r; y += step)
+      for (double x = p.x - r; x <= p.x + r; x += step)
+        if (const auto h = map_->height_at(x, y); h && *h > limit) return true;
+  }
+  return false;
 }
 
 void FootstepExecutor::on_heightmap(int64_t stamp_ns, std::shared_ptr<const grid::HeightGrid> map) {
@@ -117,17 +148,24 @@ void FootstepExecutor::on_heightmap(int64_t stamp_ns, std::shared_ptr<const grid
 
 /// Thesis 5.5: "the robot actively looks in direction of the next unknown area along the path".
 /// The bearing (from the feet's centre, relative to their heading) of the first planned landing
-/// within look_ahead whose footprint centre is an unknown heightmap cell; 0 when all are known.
+/// within look_ahead whose footprint centre is an unknown heightmap cell. When all are known and
+/// the plan goes sideways (a passage, its wall right ahead and inside the camera's minimum range),
+/// the views look along the way instead; else straight ahead.
 double FootstepExecutor::look_centre() const {
-  if (!feet_ || !map_ || !have_plan_) return 0;
+  if (!feet_ || !have_plan_) return 0;
   const Pose2 c = feet_->centre();
+  const auto bearing_of = [&](const Pose2& p) { return geometry::normalize_angle(std::atan2(p.y - c.y, p.x - c.x) - c.theta); };
+  std::optional<double> travel;
   for (size_t i = next_; i < plan_.size(); ++i) {
     const Pose2& p = plan_[i].pose;
-    if (std::hypot(p.x - c.x, p.y - c.y) > options_.look_ahead) break;
-    if (map_->height_at(p.x, p.y)) continue;   // known (cells off the map count as unknown)
-    const double bearing = geometry::normalize_angle(std::atan2(p.y - c.y, p.x - c.x) - c.theta);
-    return std::clamp(bearing, -options_.max_look_yaw, options_.max_look_yaw);
+    const double d = std::hypot(p.x - c.x, p.y - c.y);
+    if (d > options_.look_ahead) break;
+    if (!travel && d >= options_.travel_look_distance) travel = bearing_of(p);
+    if (map_ && map_->height_at(p.x, p.y)) continue;   // known (cells off the map count as unknown)
+    if (map_) return std::clamp(bearing_of(p), -options_.max_look_yaw, options_.max_look_yaw);
   }
+  if (travel && std::abs(*travel) >= options_.sideways_bearing)
+    return std::clamp(*travel, -options_.max_travel_look_yaw, options_.max_travel_look_yaw);
   return 0;
 }
 

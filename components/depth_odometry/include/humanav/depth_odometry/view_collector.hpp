@@ -35,7 +35,7 @@ namespace humanav::depth_odometry {
 struct ViewOptions {
   double view_yaw = 17.0 * M_PI / 180;        // thesis 5.5: head yaw +-17 deg
   double yaw_tolerance = 4.0 * M_PI / 180;     // two views 2 view_yaw apart within twice this form a pair
-  double max_centre_yaw = 45.0 * M_PI / 180;   // the pair's centre may turn this far (toward unknown terrain)
+  double max_centre_yaw = 75.0 * M_PI / 180;   // the pair's centre may turn this far (toward unknown terrain, along a sideways path)
   double settle_s = 0.5;                       // thesis 5.5: the robot waits ~0.5 s before recording
   double head_still_s = 0.2;                   // the head joints unchanged for this long ...
   double head_still_angle = 0.2 * M_PI / 180;  // ... within this angle

@@ -58,6 +58,19 @@ struct FootstepExecutorOptions {
   double view_yaw = 17.0 * M_PI / 180;           // thesis 5.5: +-17 deg
   double head_pitch = 20.0 * M_PI / 180;         // + the RGB-D mount's 30 deg = 50 deg down
   double max_look_yaw = 40.0 * M_PI / 180;       // the views' centre turns at most this far toward unknown cells
+  // Walking sideways (the plan's landing travel_look_distance ahead lies sideways_bearing or more
+  // aside), the robot faces the passage's wall inside the camera's 0.5 m minimum range: the views
+  // look along the way, up to max_travel_look_yaw (depth_odometry's views.max_centre_yaw must allow it).
+  double max_travel_look_yaw = 70.0 * M_PI / 180;
+  double travel_look_distance = 0.3;              // m
+  double sideways_bearing = 45.0 * M_PI / 180;
+  // Raised views: at 50 deg down the camera sees nothing above ~0.2 m beyond its minimum range,
+  // so an obstacle the body passes beside (a passage) is never seen at arm height. When a cell
+  // beside the plan ahead is raise_above higher than the plan's own landings there (more than
+  // the robot steps onto, 5.4), every other stop takes its two views at raised_head_pitch.
+  double raised_head_pitch = -10.0 * M_PI / 180;  // + the mount's 30 deg = 20 deg down (nao.md: >= -38.5)
+  double raise_above = 0.08;                      // m above the highest landing nearby (step-onto: 7 cm)
+  double raise_reach = 0.2;                       // m around each planned landing searched (the arms' span)
   double look_ahead = 1.0;                       // m of the remaining plan searched for unknown cells
   double settle_s = 0.3;                         // after a chunk before the head turns (the views wait 0.5 s, 5.5)
   double turn_s = 0.6, hold_s = 0.8, sweep_s = 1.0, return_s = 0.5;   // head motion and view times
@@ -154,6 +167,7 @@ class FootstepExecutor {
   bool feet_together() const;
   bool at_goal() const;
   double look_centre() const;
+  bool tall_obstacle_ahead() const;
   HeadCommand head(double yaw, double seconds);
 
   FootstepExecutorOptions options_;
@@ -163,6 +177,8 @@ class FootstepExecutor {
   int64_t now_ns_ = 0, phase_since_ns_ = 0;
   int look_stage_ = 0;
   double look_yaw_ = 0;                // centre of the current views
+  double look_pitch_ = 0;              // head pitch of the current views
+  bool raised_last_ = false;           // the last stop's views were raised
   std::optional<Feet> feet_;
   std::shared_ptr<const grid::HeightGrid> map_;
   int64_t map_ns_ = -1, measurement_ns_ = -1;
