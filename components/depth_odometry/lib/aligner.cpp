@@ -247,30 +247,31 @@ geometry::Pose3 Aligner::remap_degenerate(const Cloud& aligned, const geometry::
     H += j * j.transpose();
   }
   // The planar directions (x, y, yaw) are the ones odometry drifts in and a bar or an edge leaves
-  // free; z too: with the ground removed only tops of objects fix it, and in front of a bar
-  // (its top inside the minimum range) or at a passage's walls GICP slides centimetres up or
-  // down per stop, which lifts the floor ahead in the heightmap. Roll and pitch keep GICP's
-  // answer (levelled with the floor afterwards, depth_odometry.hpp).
-  constexpr std::array<int, 4> kept_axes{0, 1, 2, 5};
-  constexpr int n = static_cast<int>(kept_axes.size());
-  Eigen::Matrix4d Hk;
-  for (int r = 0; r < n; ++r)
-    for (int c = 0; c < n; ++c) Hk(r, c) = H(kept_axes[r], kept_axes[c]);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(Hk);
+  // free. z too: with the ground removed only tops of objects fix it, and in front of a bar (its
+  // top inside the minimum range) GICP slid centimetres up or down per stop, lifting the floor
+  // ahead in the heightmap. z is judged against the planar information on its own (treads give
+  // z far more information than x, y or yaw, so one block would call those unconstrained).
+  // Roll and pitch keep GICP's answer (levelled with the floor afterwards, depth_odometry.hpp).
+  const std::array<int, 3> planar{0, 1, 5};
+  Eigen::Matrix3d Hp;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) Hp(r, c) = H(planar[r], planar[c]);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Hp);
   const double largest = eig.eigenvalues().maxCoeff();
   if (!(largest > 0)) return result;
   // The increment on the left (target frame), as H's Jacobian: result = exp(delta) guess.
   Eigen::Matrix<double, 6, 1> delta = to_twist(result * guess.inverse());
-  Eigen::Vector4d axes_delta;
-  for (int i = 0; i < n; ++i) axes_delta(i) = delta(kept_axes[i]);
-  Eigen::Vector4d kept = Eigen::Vector4d::Zero();
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector4d v = eig.eigenvectors().col(i);
+  const Eigen::Vector3d planar_delta(delta(0), delta(1), delta(5));
+  Eigen::Vector3d kept = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d v = eig.eigenvectors().col(i);
     if (eig.eigenvalues()(i) < options_.degeneracy_ratio * largest) ++a.degenerate_directions;
-    else kept += v * v.dot(axes_delta);
+    else kept += v * v.dot(planar_delta);
   }
+  const bool z_free = H(2, 2) < options_.degeneracy_ratio * largest;
+  if (z_free) ++a.degenerate_directions, delta(2) = 0;
   if (!a.degenerate_directions) return result;
-  for (int i = 0; i < n; ++i) delta(kept_axes[i]) = kept(i);
+  delta(0) = kept(0), delta(1) = kept(1), delta(5) = kept(2);
   return from_twist(delta) * guess;
 }
 

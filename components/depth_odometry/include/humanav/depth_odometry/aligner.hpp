@@ -44,9 +44,9 @@ struct AlignerOptions {
   double max_inlier_rms = 0.014;             // m: RMS distance of the overlapping points
   // Degeneracy-aware solution remapping (Zhang, Kaess and Singh, ICRA 2016): a scene that does not
   // constrain every direction (a bar or a step edge alone leaves sliding along it free) lets GICP
-  // drift in that direction on noise. The directions x, y, z and yaw of the point-to-plane
+  // drift in that direction on noise. Planar directions (x, y, yaw) of the point-to-plane
   // information at the solution with an eigenvalue below degeneracy_ratio x the largest keep the
-  // odometry guess.
+  // odometry guess, and so does z when its information is below that ratio of the largest.
   double degeneracy_ratio = 0.02;            // 0: off
   // Roll and pitch. true (default): PCL's 6-DoF GICP step; the floor levels the result after it.
   // false: the floor levels the guess first and GICP solves x, y, z and yaw only (PCL's BFGS on
