@@ -391,6 +391,24 @@ TEST(FootstepExecutor, RaisesEveryOtherStopsViewsBesideAnObstacleTallerThanItSte
   bar.handle(bar.executor.on_plan(bar.requests.at(0).id, straight_plan(8)));
   bar.run(12.0);
   for (const auto& head : bar.heads) EXPECT_NEAR(head.pitch, o.head_pitch, 1e-9);
+
+  // Two 5 cm steps up to a 10 cm landing that the plan climbs: no raised views either.
+  Harness steps(o);
+  auto treads = std::make_shared<humanav::grid::HeightGrid>(*map);
+  for (int y = 0; y < treads->height; ++y)
+    for (int x = 0; x < treads->width; ++x) {
+      const double wx = treads->center_x(x);
+      treads->heights[treads->index(x, y)] = wx >= 0.5 ? 0.10f : wx >= 0.2 ? 0.05f : 0.0f;
+    }
+  steps.map = treads;
+  steps.executor.on_heightmap(0, treads);
+  steps.handle(steps.executor.on_goal(goal_at(0.64)));
+  steps.run(6.0);
+  auto climb = straight_plan(8);
+  for (auto& s : climb) s.z = *treads->height_at(s.pose.x, s.pose.y);
+  steps.handle(steps.executor.on_plan(steps.requests.at(0).id, climb));
+  steps.run(12.0);
+  for (const auto& head : steps.heads) EXPECT_NEAR(head.pitch, o.head_pitch, 1e-9);
 }
 
 TEST(FootstepExecutor, FailsWithTheReason) {

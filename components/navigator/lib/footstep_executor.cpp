@@ -122,22 +122,27 @@ ExecutorOutput FootstepExecutor::start_looking(ExecutorOutput out) {
   return out;
 }
 
-/// A known cell within raise_reach of a planned landing (within look_ahead) that is raise_above
-/// higher than the highest landing considered: something the body passes beside, not on.
+/// A known cell within raise_reach of planned landings (within look_ahead) that is raise_above
+/// higher than the highest of those landings: something the body passes beside, not on. (Steps
+/// the plan climbs are near landings on the tread below them, so they raise nothing.)
 bool FootstepExecutor::tall_obstacle_ahead() const {
   if (!feet_ || !map_ || !have_plan_ || next_ >= plan_.size()) return false;
   const Pose2 c = feet_->centre();
-  size_t end = next_;
-  double top = next_ > 0 ? plan_[next_ - 1].z : plan_[next_].z;
-  while (end < plan_.size() && std::hypot(plan_[end].pose.x - c.x, plan_[end].pose.y - c.y) <= options_.look_ahead)
-    top = std::max(top, plan_[end++].z);
-  const double limit = top + options_.raise_above, step = 2 * map_->resolution, r = options_.raise_reach;
-  for (size_t i = next_; i < end; ++i) {
-    const Pose2& p = plan_[i].pose;
-    for (double y = p.y - r; y <= p.y + r; y += step)
-      for (double x = p.x - r; x <= p.x + r; x += step)
-        if (const auto h = map_->height_at(x, y); h && *h > limit) return true;
-  }
+  std::vector<const PlanStep*> near;
+  for (size_t i = next_; i < plan_.size() && std::hypot(plan_[i].pose.x - c.x, plan_[i].pose.y - c.y) <= options_.look_ahead; ++i)
+    near.push_back(&plan_[i]);
+  const double step = 2 * map_->resolution, r = options_.raise_reach;
+  const auto highest_landing_near = [&](double x, double y) {
+    double top = -INFINITY;
+    for (const PlanStep* s : near)
+      if (std::abs(s->pose.x - x) <= r && std::abs(s->pose.y - y) <= r) top = std::max(top, s->z);
+    return top;
+  };
+  for (const PlanStep* s : near)
+    for (double y = s->pose.y - r; y <= s->pose.y + r; y += step)
+      for (double x = s->pose.x - r; x <= s->pose.x + r; x += step)
+        if (const auto h = map_->height_at(x, y); h && *h > s->z + options_.raise_above && *h > highest_landing_near(x, y) + options_.raise_above)
+          return true;
   return false;
 }
 
