@@ -130,6 +130,26 @@ TEST_F(Fixture, WallsWithoutTopsLeaveTheHeightToOdometry) {
   EXPECT_NEAR(steps[0].estimate.translation().z(), odom.translation().z(), 0.001);   // z: odometry's
 }
 
+TEST_F(Fixture, ARaisedCloudAlsoMeetsTheLastRaisedOne) {
+  // Low, raised, low, raised views at four stops: each cloud's target is the previous cloud and,
+  // at another pitch than its own, the newest earlier cloud at its pitch (match_view_pitch).
+  const auto world = test::cluttered_world();
+  for (bool match : {true, false}) {
+    dodo::DepthOdometryOptions o;
+    o.match_view_pitch = match;
+    dodo::DepthOdometry d(model, o);
+    std::vector<size_t> clouds;
+    for (int i = 0; i < 4; ++i) {
+      feeder.head_pitch = (i % 2 ? -10 : 20) * M_PI / 180;
+      const auto steps = stop(d, (1 + 4 * i) * kSecond, world, standing(0.1 * i, 0, 0), standing(0.1 * i, 0, 0));
+      ASSERT_EQ(steps.size(), 1u) << "stop " << i;
+      clouds.push_back(steps[0].model_clouds);
+    }
+    EXPECT_EQ(clouds, (match ? std::vector<size_t>{0, 1, 2, 2} : std::vector<size_t>{0, 1, 1, 1})) << "match " << match;
+  }
+  feeder.head_pitch = 20 * M_PI / 180;
+}
+
 TEST_F(Fixture, AFeaturelessFloorFallsBackToOdometryAndSaysWhy) {
   dodo::DepthOdometry d(model);
   const test::SyntheticWorld floor_only;

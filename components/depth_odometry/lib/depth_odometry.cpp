@@ -53,12 +53,37 @@ geometry::Pose3 DepthOdometry::levelled(const geometry::Pose3& k, const Eigen::V
   return level * k;
 }
 
-void DepthOdometry::add_to_model(PreparedCloud&& cloud) {
+void DepthOdometry::add_to_model(PreparedCloud&& cloud, double head_pitch) {
   aligner_.ensure_covariances(cloud);
   target_.reset();
   if (!cloud.covariances) return;   // too few points to be a target
   model_.push_front(Aligner::transformed(cloud, correction_));
-  while (model_.size() > static_cast<size_t>(std::max(1, options_.model_clouds))) model_.pop_back();
+  model_pitch_.push_front(head_pitch);
+  while (model_.size() > static_cast<size_t>(std::max(1, options_.model_clouds))) {
+    // Keep the newest dropped cloud of a pitch no other kept cloud has (a raised one among low ones).
+    const double pitch = model_pitch_.back();
+    const bool kept = std::any_of(model_pitch_.begin(), model_pitch_.end() - 1, [&](double p) {
+      return std::abs(p - pitch) <= options_.views.yaw_tolerance;
+    });
+    if (!kept) other_pitch_ = std::move(model_.back()), other_pitch_value_ = pitch;
+    model_.pop_back();
+    model_pitch_.pop_back();
+  }
+}
+
+PreparedCloud& DepthOdometry::target_for(double head_pitch, size_t& clouds) {
+  const auto same = [&](double p) { return std::abs(p - head_pitch) <= options_.views.yaw_tolerance; };
+  const bool with_other = options_.match_view_pitch && other_pitch_ && same(other_pitch_value_) &&
+                          std::none_of(model_pitch_.begin(), model_pitch_.end(), same);
+  if (!target_ || with_other != target_with_other_) {
+    std::vector<const PreparedCloud*> parts;
+    for (const auto& c : model_) parts.push_back(&c);
+    if (with_other) parts.push_back(&*other_pitch_);
+    target_ = Aligner::merged(parts);
+    target_with_other_ = with_other;
+  }
+  clouds = model_.size() + (with_other ? 1 : 0);
+  return *target_;
 }
 
 OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
@@ -81,14 +106,9 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
       s.fallback = "too few points to align: no earlier cloud kept " + std::to_string(options_.aligner.k_correspondences) +
                    " points after ground removal and thinning";
   } else {
-    if (!target_) {
-      std::vector<const PreparedCloud*> clouds;
-      for (const auto& c : model_) clouds.push_back(&c);
-      target_ = Aligner::merged(clouds);
-    }
-    s.model_clouds = model_.size();
-    s.model_points = target_->points->size();
-    s.alignment = aligner_.align(prepared, *target_, guess, guess * cloud.torso_in_odom.translation());
+    PreparedCloud& target = target_for(cloud.head_pitch, s.model_clouds);
+    s.model_points = target.points->size();
+    s.alignment = aligner_.align(prepared, target, guess, guess * cloud.torso_in_odom.translation());
     s.fallback = s.alignment.failure;
     if (s.fallback.empty()) s.fallback = jump_too_large(guess * cloud.torso_in_odom, s.alignment.transform * cloud.torso_in_odom);
     s.aligned = s.fallback.empty();
@@ -99,7 +119,7 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   s.correction = correction_;
   s.estimate = correction_ * cloud.torso_in_odom;
   s.stance_sole = correction_ * cloud.stance_sole_in_odom;
-  add_to_model(std::move(prepared));
+  add_to_model(std::move(prepared), cloud.head_pitch);
   return s;
 }
 

@@ -117,6 +117,7 @@ std::optional<View> ViewCollector::make_view(int64_t stamp_ns, const std::string
   v.stance_sole_in_odom = *stance;
   v.camera_in_odom = camera.translation();
   v.head_yaw = (*q_hat)[head_yaw_var_];
+  v.head_pitch = (*q_hat)[head_pitch_var_];
   v.points.reset(new pcl::PointCloud<pcl::PointXYZ>);
   v.points->reserve(cloud.size());
   v.ranges.reserve(cloud.size());
@@ -164,6 +165,7 @@ CloudResult ViewCollector::add_cloud(int64_t stamp_ns, const std::string& frame,
   // toward unknown terrain): two views view_yaw either side of it, i.e. 2 view_yaw apart.
   for (auto it = candidates_.begin(); it != candidates_.end(); ++it) {
     const double apart = std::abs(it->head_yaw - view->head_yaw), centre = 0.5 * (it->head_yaw + view->head_yaw);
+    if (std::abs(it->head_pitch - view->head_pitch) > options_.yaw_tolerance) continue;   // a low and a raised view
     if (std::abs(apart - 2 * options_.view_yaw) > 2 * options_.yaw_tolerance || std::abs(centre) > options_.max_centre_yaw) continue;
     r.combined = combine(*it, *view);
     last_combined_torso_ = torso;
@@ -172,7 +174,9 @@ CloudResult ViewCollector::add_cloud(int64_t stamp_ns, const std::string& frame,
     return r;
   }
   // Keep the newest view per head direction.
-  std::erase_if(candidates_, [&](const View& v) { return std::abs(v.head_yaw - view->head_yaw) <= options_.yaw_tolerance; });
+  std::erase_if(candidates_, [&](const View& v) {
+    return std::abs(v.head_yaw - view->head_yaw) <= options_.yaw_tolerance && std::abs(v.head_pitch - view->head_pitch) <= options_.yaw_tolerance;
+  });
   if (candidates_.size() >= kMaxCandidates) candidates_.erase(candidates_.begin());
   r.not_used = "kept as a view (head yaw " + std::to_string(static_cast<int>(std::lround(yaw * 180 / M_PI))) +
                " deg), waiting for one " + std::to_string(static_cast<int>(std::lround(2 * options_.view_yaw * 180 / M_PI))) +
@@ -194,6 +198,7 @@ CombinedCloud ViewCollector::combine(const View& older, const View& newer) const
   c.ranges.insert(c.ranges.end(), newer.ranges.begin(), newer.ranges.end());
   c.cameras_in_odom = {older.camera_in_odom, newer.camera_in_odom};
   c.view_stamps = {older.stamp_ns, newer.stamp_ns};
+  c.head_pitch = newer.head_pitch;
   return c;
 }
 

@@ -42,6 +42,10 @@ struct DepthOdometryOptions {
   // in view consecutive errors do not add up. On the clutter course 3 was not better than 1
   // (docs/depth_odometry.md): the thesis' frame-to-frame stays the default.
   int model_clouds = 1;
+  // Beside tall obstacles the navigator raises every other stop's views; a raised cloud meets
+  // only 5-9 % of a low one within 2 cm and GICP is refused. true: when none of the model's
+  // clouds was taken at this cloud's head pitch, the newest earlier one that was joins the target.
+  bool match_view_pitch = true;
 };
 
 /// Why the options are unusable (empty when fine).
@@ -93,13 +97,19 @@ class DepthOdometry {
   /// The correction `k` rotated about the stance sole so that the floor is level; `tilt` gets the angle removed.
   geometry::Pose3 levelled(const geometry::Pose3& k, const Eigen::Vector3d& floor_normal_in_odom, const CombinedCloud& cloud,
                            double& tilt) const;
-  void add_to_model(PreparedCloud&& cloud);
+  void add_to_model(PreparedCloud&& cloud, double head_pitch);
+  /// The target for a cloud at `head_pitch`: the model, and the newest earlier cloud at that pitch.
+  PreparedCloud& target_for(double head_pitch, size_t& clouds);
 
   DepthOdometryOptions options_;
   ViewCollector views_;
   Aligner aligner_;
   std::deque<PreparedCloud> model_;               // corrected frame, newest first
-  std::optional<PreparedCloud> target_;           // model_ merged (rebuilt when the model changes)
+  std::deque<double> model_pitch_;                // their head pitch
+  std::optional<PreparedCloud> other_pitch_;      // the newest cloud dropped from the model whose pitch none kept has
+  double other_pitch_value_ = 0;
+  std::optional<PreparedCloud> target_;           // the last target (rebuilt when the model changes)
+  bool target_with_other_ = false;
   bool previous_seen_ = false;
   geometry::Pose3 correction_ = geometry::Pose3::Identity();
 };

@@ -34,7 +34,7 @@ namespace humanav::depth_odometry {
 
 struct ViewOptions {
   double view_yaw = 17.0 * M_PI / 180;        // thesis 5.5: head yaw +-17 deg
-  double yaw_tolerance = 4.0 * M_PI / 180;     // two views 2 view_yaw apart within twice this form a pair
+  double yaw_tolerance = 4.0 * M_PI / 180;     // two views 2 view_yaw apart within twice this (and at one pitch within this) form a pair
   double max_centre_yaw = 75.0 * M_PI / 180;   // the pair's centre may turn this far (toward unknown terrain, along a sideways path)
   double settle_s = 0.5;                       // thesis 5.5: the robot waits ~0.5 s before recording
   double head_still_s = 0.2;                   // the head joints unchanged for this long ...
@@ -57,6 +57,7 @@ struct View {
   geometry::Pose3 torso_in_odom;                 // odometry at the stamp
   geometry::Pose3 stance_sole_in_odom;
   double head_yaw = 0;
+  double head_pitch = 0;
 };
 
 /// The two views of one stop joined (thesis 5.5), in the odom frame of the odometry.
@@ -68,6 +69,7 @@ struct CombinedCloud {
   std::vector<float> ranges;                     // per point, distance from its camera (m)
   std::array<Eigen::Vector3d, 2> cameras_in_odom;
   std::array<int64_t, 2> view_stamps{};
+  double head_pitch = 0;                         // both views' (the navigator raises them beside tall obstacles)
 };
 
 /// What add_cloud made of a cloud: an error (bad input, dropped), a note why it was not kept
