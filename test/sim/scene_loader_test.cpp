@@ -209,7 +209,7 @@ TEST(ShippedWorlds, ClutterCourseHasTheThesisObstacles) {
     EXPECT_NEAR(st.step_height, 0.05, 1e-9);
     EXPECT_TRUE(st.walkable);
   }
-  EXPECT_NEAR(gap_at(s, "passage_arm_left", "passage_arm_right", 0.3), 0.26, 1e-6);   // the shoulders (0.26 m) touch facing forward
+  EXPECT_NEAR(gap_at(s, "passage_arm_left", "passage_arm_right", 0.3), 0.30, 1e-6);   // the walking arms (~0.37 m) touch facing forward
   EXPECT_NEAR(gap_at(s, "passage_foot_left", "passage_foot_right", 0.05), 0.35, 1e-6);
 }
 

@@ -2,10 +2,11 @@
 # (x 0 .. 5.6 m, y 0 .. 2 m), so the robot must deal with every one:
 #   x 1.2    a bar 6 cm high and 4 cm deep: step over it
 #   x 2.0    two 5 cm steps up (0.3 m treads) onto a 0.5 m landing, then two steps down to x 3.7
-#   x 4.5    a passage: 0.26 m wide at arm height (0.12 .. 0.40 m) - too narrow for the Nao's
-#            shoulders facing forward (0.26 m across the shoulder spheres), wide enough sideways
-#            (the footstep planner's narrowest sideways plan; 0.22 m left no collision-free
-#            action at all, docs/footstep_planning.md) - and 0.35 m wide at foot level
+#   x 4.5    a passage: 0.30 m wide at arm height (0.12 .. 0.40 m) - too narrow for the Nao
+#            facing forward (its walking arms span ~0.37 m, the IHMs 0.39-0.40 m with their
+#            margin), wide enough sideways: the footstep planner's narrowest sideways plan needs
+#            0.26 m on an exact map (docs/footstep_planning.md), and 4 cm are left for the
+#            camera-built map's errors - and 0.35 m wide at foot level
 name: clutter_course
 bounds: {min: [-0.15, -0.15, -0.1], max: [5.75, 2.15, 1.6]}
 light: {direction: [-0.3, 0.2, -1.0], intensity: 0.6, ambient: 0.4}
@@ -39,5 +40,5 @@ objects:
   # The passage (x 4.4 .. 4.7), centred on y = 1: a wide gap at foot level, a narrow one above.
   - {name: passage_foot_left, type: box, size: [0.3, 0.825, 0.12], pose: {xyz: [4.55, 1.5875, 0.0]}, material: passage_base}
   - {name: passage_foot_right, type: box, size: [0.3, 0.825, 0.12], pose: {xyz: [4.55, 0.4125, 0.0]}, material: passage_base}
-  - {name: passage_arm_left, type: box, size: [0.3, 0.87, 0.28], pose: {xyz: [4.55, 1.565, 0.12]}, material: passage_yellow}
-  - {name: passage_arm_right, type: box, size: [0.3, 0.87, 0.28], pose: {xyz: [4.55, 0.435, 0.12]}, material: passage_yellow}
+  - {name: passage_arm_left, type: box, size: [0.3, 0.85, 0.28], pose: {xyz: [4.55, 1.575, 0.12]}, material: passage_yellow}
+  - {name: passage_arm_right, type: box, size: [0.3, 0.85, 0.28], pose: {xyz: [4.55, 0.425, 0.12]}, material: passage_yellow}
