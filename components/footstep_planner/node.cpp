@@ -39,6 +39,8 @@ fsp::PlannerOptions read_options(humanav::runtime::Params& p) {
   o.initial_epsilon = p.get_in_range("initial_epsilon", o.initial_epsilon, 1.0, 100.0, "ARA* first bound (thesis: 8)");
   const auto h = p.get_choice("heuristic", "dijkstra", {"dijkstra", "euclid"}, "thesis 5.3.4");
   o.heuristic = h == "euclid" ? fsp::HeuristicKind::euclidean : fsp::HeuristicKind::dijkstra;
+  o.body_aware_heuristic = p.get("body_aware_heuristic", o.body_aware_heuristic,
+                                 "Dijkstra over (cell, heading) where the body fits: finds a narrow passage's sideways way (~0.2 s more per plan)");
   o.flatness = p.get_in_range("flatness", o.flatness, 0.001, 0.05, "m of relief a footprint may have");
   o.footprint_grow = p.get_in_range("footprint_margin", o.footprint_grow, 0.0, 0.03,
                                     "m around each sole that must be as flat as under it: the clearance a landing keeps from a bar or riser");
@@ -80,6 +82,15 @@ struct FootstepNode {
     // map noise); a heightmap built on the robot is that noisy behind edges.
     actions.level_tolerance = c.params().get_in_range("level_tolerance", 0.005, 0.0, 0.02, "m of height difference a level step accepts");
     planner = std::make_unique<fsp::FootstepPlanner>(fsp::ActionSet::nao(actions), ihms, options);
+    // Hysteresis: a plan found on one map is kept unless a newer map makes one of its footprints
+    // check_tolerance less flat than the planner allows. Each map update moves a footprint's relief by a millimetre or two
+    // of noise, and without it plans on the steps were invalidated at 8.1-9.3 mm against the 8 mm
+    // limit, stop after stop. The body (IHM) check is not relaxed.
+    const double check_tolerance = c.params().get_in_range("check_tolerance", 0.002, 0.0, 0.01,
+                                                           "m a kept plan's footprints may exceed the flatness limit on a newer map");
+    fsp::PlannerOptions check_options = options;
+    check_options.flatness += check_tolerance;
+    checker = std::make_unique<fsp::FootstepPlanner>(fsp::ActionSet::nao(actions), ihms, check_options);
     auto& loop = c.loop();
     loop.on_data(heightmap, [this](const humanav_msg_Heightmap& m, const dds_sample_info_t&) { on_heightmap(m); });
     loop.on_data(goal_in, [this](const humanav_msg_Goal& m, const dds_sample_info_t&) { on_goal(m); });
@@ -109,7 +120,7 @@ struct FootstepNode {
     // over 2 cm removes it and keeps the edges of bars and steps.
     terrain = fsp::TerrainMap::from(median_radius > 0 ? humanav::grid::median_filtered(grid, median_radius, 2 * median_radius + 1) : grid);
     if (plan && plan->ok()) {
-      const auto why = planner->check_plan(*terrain, *plan);
+      const auto why = checker->check_plan(*terrain, *plan);
       if (!why) return;   // the update does not touch the plan: keep it
       if (!replan_when_invalid) {
         component.log().info("goal {}: the heightmap update invalidates the plan ({}): reported", goal_id, *why);
@@ -241,7 +252,7 @@ struct FootstepNode {
   int median_radius = 2;
   bool replan_when_invalid = true;
   fsp::IhmSet ihms;
-  std::unique_ptr<fsp::FootstepPlanner> planner;
+  std::unique_ptr<fsp::FootstepPlanner> planner, checker;   // checker: planner's checks with check_tolerance
   std::optional<fsp::TerrainMap> terrain;
   std::optional<Pose2> pose, goal;
   std::optional<fsp::PlanResult> plan;

@@ -38,6 +38,7 @@ components:
       pose_source: depth_odometry
       on_invalid_plan: report     # the navigator asks again from where its feet are
       time_limit: 5.0             # s per plan (thesis Table 5.1: 5 s and 10 s)
+      body_aware_heuristic: true  # the passage: without it the search fills the way in facing forward (5 s timeouts)
   - name: navigator
     executable: navigator
     host: robot
