@@ -186,6 +186,75 @@ TEST(Heuristic, NeitherHeuristicOverestimatesOnSmallMaps) {
   EXPECT_GT(checked, 10);
 }
 
+// The Dijkstra heuristic's walk regions and jumps, the goal-heading bound and the T-posture bound
+// against the optimal cost-to-go (A*, eps = 1) along optimal plans over a bar and up and down a
+// platform, where they charge for the special actions.
+TEST(Heuristic, WalkAndJumpDijkstraAndTurnBoundsDoNotOverestimateOverABarAndAPlatform) {
+  const auto set = ActionSet::nao();
+  const PlannerOptions o;
+  const FootstepPlanner planner(set, ihms(), o);
+  const auto& params = planner.heuristic_params();
+  ASSERT_TRUE(params.walk_and_jump);
+  TerrainMap platform = TerrainMap::flat(1.3, 0.6, 0.004);
+  platform.fill_box(0.45, 0, 0.85, 0.6, 0.03f);
+  struct Case {
+    TerrainMap map;
+    Pose2 start, goal;
+  };
+  const Case cases[] = {{bar_map(1.0, 0.6, 0.5, 0.03, 0.04f), {0.25, 0.3, 0}, {0.8, 0.3, 0.3}},
+                        {platform, {0.2, 0.3, 0}, {1.1, 0.3, 0}}};
+  int checked = 0;
+  for (const auto& c : cases) {
+    const auto opt = FootstepPlanner(set, ihms(), exhaustive()).plan(c.map, c.start, c.goal);
+    ASSERT_TRUE(opt.ok()) << opt.reason;
+    ASSERT_TRUE(uses(opt, ActionKind::over) || uses(opt, ActionKind::onto));
+    const DijkstraHeuristic walk(c.map, c.goal.x, c.goal.y, o.goal_position_tolerance, params);
+    double remaining = opt.cost;
+    auto check = [&](const FootState& s) {
+      const Pose2 centre = FootstepPlanner::centre_of(s);
+      const double d = walk.distance(centre.x, centre.y) / params.v_max;
+      EXPECT_LE(d, remaining + 1e-9) << "at " << centre.x << ", " << centre.y;
+      if (s.context == Context::t_posture) {
+        EXPECT_LE(params.special_time, remaining + 1e-9);
+      } else {
+        EXPECT_LE(turn_time(centre.theta, c.goal.theta, o.goal_yaw_tolerance, params), remaining + 1e-9);
+      }
+      ++checked;
+    };
+    check(opt.transitions.front().from);
+    for (const auto& t : opt.transitions) {
+      remaining -= set[t.action].duration;
+      check(t.to);
+    }
+  }
+  EXPECT_GT(checked, 10);
+}
+
+// Two bars 12 cm apart: the ground between them is narrower than the robot, so it is no corridor
+// for the walk-and-jump heuristic (the plain one walks along it) - going along it costs the way
+// round, and crossing both bars at once is no jump.
+TEST(Heuristic, WalkAndJumpDijkstraHasNoCorridorBetweenCloseBars) {
+  TerrainMap map = TerrainMap::flat(1.6, 1.6, 0.004);
+  map.fill_box(0.2, 0.72, 1.4, 0.74, 0.05f);
+  map.fill_box(0.2, 0.86, 1.4, 0.88, 0.05f);
+  const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
+  auto plain_params = planner.heuristic_params();
+  plain_params.walk_and_jump = false;
+  const DijkstraHeuristic walk(map, 1.5, 0.8, 0.05, planner.heuristic_params());
+  const DijkstraHeuristic plain(map, 1.5, 0.8, 0.05, plain_params);
+  // from the corridor's far mouth the plain heuristic goes straight through it (1.3 m)
+  EXPECT_NEAR(plain.distance(0.1, 0.8), 1.35, 0.05);
+  EXPECT_GT(walk.distance(0.1, 0.8), plain.distance(0.1, 0.8) + 0.1);
+  EXPECT_TRUE(std::isfinite(walk.distance(0.8, 0.8)));   // the cells between the bars have a value
+  // a single bar is one jump: the two heuristics agree across it (0.82 m for the T-step and the
+  // step-over, as two edges of 0.41 m or one jump)
+  const TerrainMap one = bar_map(1.6, 1.0, 0.8, 0.03, 0.05f);
+  const DijkstraHeuristic walk_one(one, 1.4, 0.5, 0.05, planner.heuristic_params());
+  const DijkstraHeuristic plain_one(one, 1.4, 0.5, 0.05, plain_params);
+  EXPECT_NEAR(walk_one.distance(0.3, 0.5), plain_one.distance(0.3, 0.5), 0.06);
+  EXPECT_GT(walk_one.distance(0.3, 0.5), 1.05 + planner.heuristic_params().level_change_cost - 0.06);
+}
+
 TEST(BadInput, ClearFailuresWithReasons) {
   const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
   const Pose2 start{0.3, 0.5, 0}, goal{1.0, 0.5, 0};
@@ -388,9 +457,10 @@ TEST(Planner, TabulatedLandingsAgreeWithSnappingFromScratch) {
 // even sideways (the IHMs of a sideways step reach ~11 cm ahead of and behind the centre, plus the
 // 8 mm margin); the planner needs ~0.26 m (docs/footstep_planning.md), which the world now has. The
 // plan is tested on the passage widened to 0.28 m (found faster), the body-aware heuristic on the
-// world's own passage.
+// world's first passage (0.22 m; the world's is now 0.30 m, where the conservative core test
+// blocks nothing).
 TEST(Heuristic, BodyAwareDijkstraBlocksFacingForwardInTheNarrowPassage) {
-  const TerrainMap map = worlds::clutter_passage_map(0.22);
+  const TerrainMap map = worlds::clutter_passage_map_narrowed(0.22);
   const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
   const PlannerOptions o;
   const DijkstraHeuristic h(map, 5.1, 1.0, o.goal_position_tolerance, planner.heuristic_params(), o.dijkstra_cell, &planner.body_core());

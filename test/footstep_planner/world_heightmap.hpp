@@ -44,4 +44,16 @@ inline TerrainMap clutter_passage_map(double width, double resolution = 0.004) {
   return map;
 }
 
+/// The same passage narrowed at arm height to `width` (< the world's 0.30 m): the arm boxes
+/// (x 4.4-4.7, top 0.40 m) reach to within width / 2 of y = 1; the foot-level gap stays.
+inline TerrainMap clutter_passage_map_narrowed(double width, double resolution = 0.004) {
+  TerrainMap map = clutter_passage_map(0.0, resolution);
+  for (int iy = 0; iy < map.height; ++iy)
+    for (int ix = 0; ix < map.width; ++ix) {
+      const double x = map.centre_x(ix), dy = std::abs(map.centre_y(iy) - 1.0);
+      if (x > 4.4 && x < 4.7 && dy >= 0.5 * width && dy < 0.15) map.at(ix, iy) = std::max(map.at(ix, iy), 0.40f);
+    }
+  return map;
+}
+
 }  // namespace humanav::footstep_planner::worlds

@@ -16,7 +16,32 @@ Pose2 centre_of(const Pose2& sole, Foot stance) {
   return geometry::compose(sole, {0, stance == Foot::right ? kHalfSeparation : -kHalfSeparation, 0});
 }
 
+// Per action the heading change of the stance sole (plus half a 5 deg bin per snapped landing)
+// over its duration; a T-step only with the special action that must follow it.
+double max_turn_rate(const ActionSet& set) {
+  const double snap = M_PI / 72;
+  double rate = 0;
+  const Pose2 stance{};
+  for (const auto& a : set.actions())
+    if (a.kind == ActionKind::planar) {
+      rate = std::max(rate, (std::abs(a.step.theta) + snap) / a.duration);
+    } else if (is_macro(a.kind) && set.t_step_index()) {
+      const Action& t = set[*set.t_step_index()];
+      const Pose2 t_sole = geometry::compose(stance, mirrored_for(Foot::left, t.step));   // the T foot: left
+      const Pose2 lead = geometry::compose(t_sole, mirrored_for(Foot::right, a.lead));
+      const Pose2 trail = geometry::compose(lead, mirrored_for(Foot::left, a.trail));
+      const double turned = std::abs(std::atan2(std::sin(trail.theta), std::cos(trail.theta)));
+      rate = std::max(rate, (turned + 3 * snap) / (t.duration + a.duration));
+    }
+  return rate;
+}
+
 }  // namespace
+
+double turn_time(double theta, double goal_theta, double tolerance, const HeuristicParams& params) {
+  const double error = std::abs(std::atan2(std::sin(theta - goal_theta), std::cos(theta - goal_theta)));
+  return params.turn_rate > 0 ? std::max(0.0, error - tolerance) / params.turn_rate : 0.0;
+}
 
 const char* heuristic_name(HeuristicKind k) { return k == HeuristicKind::euclidean ? "euclid" : "dijkstra"; }
 
@@ -44,10 +69,13 @@ HeuristicParams HeuristicParams::for_actions(const ActionSet& set) {
         // elevating edges per special action (up and down a bar), hence the half.
         const double t_time = set[*set.t_step_index()].duration;
         min_macro_time = std::min(min_macro_time, t_time + a.duration);
+        p.special_time = p.special_time > 0 ? std::min(p.special_time, a.duration) : a.duration;
       }
     }
   }
   p.v_max = v;
+  p.turn_rate = max_turn_rate(set);
+  p.foot_width = EngineLimits{}.foot_width;
   if (set.t_step_index() && std::isfinite(min_macro_time)) {
     // distance-equivalent excess: time x v_max minus the progress the T-step and macro make
     double max_progress = 0;
@@ -58,7 +86,9 @@ HeuristicParams HeuristicParams::for_actions(const ActionSet& set) {
         const Pose2 c1 = centre_of(trail, Foot::right);
         max_progress = std::max(max_progress, std::hypot(c1.x - c0.x, c1.y - c0.y) + 0.2);   // + the T-step's
       }
-    p.elevation_cost = std::max(0.0, 0.5 * (min_macro_time * v - max_progress));
+    p.level_change_cost = std::max(0.0, min_macro_time * v - max_progress);
+    p.jump_length = max_progress + 0.03;
+    p.elevation_cost = 0.5 * p.level_change_cost;
   } else {
     p.can_change_height = false;
   }
@@ -132,13 +162,37 @@ std::vector<float> window_filter(const std::vector<float>& in, int nx, int ny, i
   return out;
 }
 
+/// Per coarse cell: whether a foot can stand there at the cell's height - the cell lies in a
+/// k x k square of cells (k cells = the foot's width) whose highest points are within the flatness
+/// limit (unknown cells match any height). A bar (<= 5 cm wide, the widest the step-over clears)
+/// holds no such square, a platform's edge cells and the ground beside it do.
+std::vector<uint8_t> standable_cells(const std::vector<float>& top, int nx, int ny, double cell, const HeuristicParams& params) {
+  const int k = std::max(1, static_cast<int>(std::floor(params.foot_width / cell)));
+  std::vector<uint8_t> out(top.size(), 0);
+  for (int y0 = 0; y0 + k <= ny; ++y0)
+    for (int x0 = 0; x0 + k <= nx; ++x0) {
+      float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+      for (int y = y0; y < y0 + k; ++y)
+        for (int x = x0; x < x0 + k; ++x) {
+          const float h = top[static_cast<size_t>(y) * nx + x];
+          if (!std::isnan(h)) lo = std::min(lo, h), hi = std::max(hi, h);
+        }
+      if (hi - lo > params.flatness) continue;
+      for (int y = y0; y < y0 + k; ++y)
+        for (int x = x0; x < x0 + k; ++x) out[static_cast<size_t>(y) * nx + x] = 1;
+    }
+  return out;
+}
+
 /// Calls relax(j, step) for each 8-neighbour j of coarse cell i that an edge of the Dijkstra
-/// heuristic reaches (5.3.4): step is the centre distance, plus elevation_cost where the height
-/// changes; no edge beyond max_step_height (none at all when the set cannot change height).
-/// Unknown cells are free.
+/// heuristic reaches (5.3.4): step is the centre distance, plus, where the height changes, the
+/// cheapest T-step and special action beyond its progress: all of it (level_change_cost) between
+/// two cells a foot can stand on (a platform's edge: one onto or down per edge), half of it
+/// (elevation_cost) next to a bar (one step-over crosses its two edges); no edge beyond
+/// max_step_height (none at all when the set cannot change height). Unknown cells are free.
 template <class Relax>
-void for_each_edge(int nx, int ny, int i, const std::vector<float>& top, double cell, const HeuristicParams& params,
-                   Relax&& relax) {
+void for_each_edge(int nx, int ny, int i, const std::vector<float>& top, const std::vector<uint8_t>& standable,
+                   double cell, const HeuristicParams& params, Relax&& relax) {
   const int cx = i % nx, cy = i / nx;
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx) {
@@ -151,7 +205,7 @@ void for_each_edge(int nx, int ny, int i, const std::vector<float>& top, double 
       double step = cell * std::hypot(dx, dy);
       if (dh > params.level) {
         if (!params.can_change_height || dh > params.max_step_height) continue;
-        step += params.elevation_cost;
+        step += standable[i] && standable[j] ? params.level_change_cost : params.elevation_cost;
       }
       relax(j, step);
     }
@@ -166,6 +220,91 @@ void for_each_goal_cell(int nx, int ny, double origin_x, double origin_y, double
       const double x = origin_x + (cx + 0.5) * cell, y = origin_y + (cy + 0.5) * cell;
       if (std::hypot(x - goal_x, y - goal_y) <= tolerance + 0.5 * cell) seed(cy * nx + cx);
     }
+}
+
+/// Cells where the standing robot fits: the known tops of the (2w + 1)^2 cells around are within
+/// the flatness limit (unknown cells never object).
+std::vector<uint8_t> walk_cells(const std::vector<float>& top, int nx, int ny, int w, double flatness) {
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> hi(top.size()), lo(top.size());
+  for (size_t i = 0; i < top.size(); ++i) hi[i] = std::isnan(top[i]) ? -inf : top[i], lo[i] = std::isnan(top[i]) ? inf : top[i];
+  hi = window_filter(hi, nx, ny, w, true);
+  lo = window_filter(lo, nx, ny, w, false);
+  std::vector<uint8_t> out(top.size());
+  for (size_t i = 0; i < top.size(); ++i) out[i] = !(hi[i] - lo[i] > flatness);
+  return out;
+}
+
+using Open = std::priority_queue<std::pair<float, int>, std::vector<std::pair<float, int>>, std::greater<>>;
+
+struct Jump {
+  int target = -1;   // -1: none along this ray
+  double length = 0, extra = 0;
+};
+
+/// A jump from walk cell i along the ray (ux, uy): to the first walk cell beyond a stretch of
+/// other cells within `reach` cells, with at most one rise and one drop (each and the ends within
+/// max_step_height) - a T-step and a special action; without any, only with params.squeeze.
+Jump jump_along(int nx, int ny, int i, double ux, double uy, int reach, const std::vector<float>& top,
+                const std::vector<uint8_t>& walk, const HeuristicParams& params) {
+  const int cx = i % nx, cy = i / nx;
+  float prev = top[i], start = top[i];
+  int rises = 0, drops = 0, last = i;
+  bool left_walk = false;
+  for (int k = 1; k <= reach; ++k) {
+    const int x = cx + static_cast<int>(std::lround(k * ux)), y = cy + static_cast<int>(std::lround(k * uy));
+    if (x < 0 || y < 0 || x >= nx || y >= ny) return {};
+    const int j = y * nx + x;
+    if (j == last) continue;
+    last = j;
+    const float h = top[j];
+    if (!std::isnan(h) && !std::isnan(prev)) {
+      const float d = h - prev;
+      if (std::abs(d) > params.max_step_height) return {};
+      rises += d > params.level, drops += d < -params.level;
+    }
+    if (!std::isnan(h)) prev = h;
+    if (std::isnan(start)) start = h;
+    if (rises > 1 || drops > 1) return {};
+    if (!walk[j]) {
+      left_walk = true;
+      continue;
+    }
+    const bool elevating = rises || drops;
+    if (!elevating && (!left_walk || !params.squeeze)) return {};   // no special action: planar edges or nothing
+    if (elevating && !params.can_change_height) return {};
+    if (!std::isnan(h) && !std::isnan(start) && std::abs(h - start) > params.max_step_height) return {};
+    return {j, std::hypot(x - cx, y - cy), elevating ? params.level_change_cost : 0.0};
+  }
+  return {};
+}
+
+/// Dijkstra over the walk cells from the seeded ones (see DijkstraHeuristic): planar edges
+/// between walk cells at one height, jumps along 16 rays (symmetric: the robot's move from j to i
+/// crosses the same cells).
+void walk_search(int nx, int ny, const std::vector<float>& top, const std::vector<uint8_t>& walk, double cell,
+                 const HeuristicParams& params, std::vector<float>& cost, Open& open) {
+  const int reach = static_cast<int>(std::ceil(params.jump_length / cell));
+  auto relax = [&](int j, double next) {
+    if (next < cost[j]) cost[j] = static_cast<float>(next), open.push({static_cast<float>(next), j});
+  };
+  while (!open.empty()) {
+    const auto [c, i] = open.top();
+    open.pop();
+    if (c > cost[i]) continue;
+    const int cx = i % nx, cy = i / nx;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = cx + dx, y = cy + dy;
+        if ((!dx && !dy) || x < 0 || y < 0 || x >= nx || y >= ny) continue;
+        const int j = y * nx + x;
+        if (walk[j] && !(std::abs(top[i] - top[j]) > params.level)) relax(j, c + cell * std::hypot(dx, dy));
+      }
+    for (int r = 0; r < 16; ++r) {
+      const Jump jump = jump_along(nx, ny, i, std::cos(r * M_PI / 8), std::sin(r * M_PI / 8), reach, top, walk, params);
+      if (jump.target >= 0) relax(jump.target, c + cell * jump.length + jump.extra);
+    }
+  }
 }
 
 }  // namespace
@@ -189,21 +328,32 @@ DijkstraHeuristic::DijkstraHeuristic(const TerrainMap& map, double goal_x, doubl
       float& t = top[static_cast<size_t>(cy) * nx_ + cx];
       t = std::isnan(t) ? h : std::max(t, h);
     }
+  standable_ = standable_cells(top, nx_, ny_, cell, params);
   const float inf = std::numeric_limits<float>::infinity();
   cost_.assign(top.size(), inf);
-  using Item = std::pair<float, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  Open open;
+  std::vector<uint8_t> keep;   // walk_and_jump: the walk cells the walk search reached keep their costs
   for_each_goal_cell(nx_, ny_, origin_x_, origin_y_, cell, goal_x, goal_y, tolerance, [&](int i) {
     cost_[i] = 0;
     open.push({0.f, i});
   });
+  if (params.walk_and_jump) {
+    std::vector<uint8_t> walk = walk_cells(top, nx_, ny_, static_cast<int>(std::lround(params.walk_margin / cell)), params.flatness);
+    for_each_goal_cell(nx_, ny_, origin_x_, origin_y_, cell, goal_x, goal_y, tolerance, [&](int i) { walk[i] = 1; });
+    walk_search(nx_, ny_, top, walk, cell, params, cost_, open);
+    keep.assign(cost_.size(), 0);
+    for (size_t i = 0; i < cost_.size(); ++i)
+      if (std::isfinite(cost_[i])) keep[i] = walk[i], open.push({cost_[i], static_cast<int>(i)});
+  }
+  // every other cell (all of them without walk_and_jump) with the plain edges; a walk cell the
+  // walk search reached keeps its cost, so the cells between two bars are no short cut
   while (!open.empty()) {
     const auto [c, i] = open.top();
     open.pop();
     if (c > cost_[i]) continue;
-    for_each_edge(nx_, ny_, i, top, cell, params, [&, c = c](int j, double step) {
+    for_each_edge(nx_, ny_, i, top, standable_, cell, params, [&, c = c](int j, double step) {
       const float next = static_cast<float>(c + step);
-      if (next < cost_[j]) {
+      if (next < cost_[j] && (keep.empty() || !keep[j])) {
         cost_[j] = next;
         open.push({next, j});
       }
@@ -358,7 +508,7 @@ void DijkstraHeuristic::search_intervals(const std::vector<float>& top, const He
     open.pop();
     if (c > intervals_[k].cost) continue;
     const uint64_t bins = intervals_[k].bins;
-    for_each_edge(nx_, ny_, cell_of_node[k], top, cell_, params, [&, c = c](int j, double step) {
+    for_each_edge(nx_, ny_, cell_of_node[k], top, standable_, cell_, params, [&, c = c](int j, double step) {
       const float next = static_cast<float>(c + step);
       for (int m = first_interval_[j]; m < first_interval_[j + 1]; ++m)
         if ((intervals_[m].bins & bins) && next < intervals_[m].cost) {

@@ -50,7 +50,10 @@ std::vector<PlannedStep> PlanResult::steps() const {
 
 FootstepPlanner::FootstepPlanner(ActionSet actions, const IhmSet& ihms, PlannerOptions options)
     : actions_(std::move(actions)), ihms_(ihms), options_(options), heuristic_(HeuristicParams::for_actions(actions_)),
-      body_core_(BodyCore::from(ihms_, actions_, options_.flatness)) {}
+      body_core_(BodyCore::from(ihms_, actions_, options_.flatness)) {
+  heuristic_.flatness = options_.flatness;
+  heuristic_.walk_and_jump = options_.walk_and_jump_heuristic;
+}
 
 Pose2 FootstepPlanner::centre_of(const FootState& s) {
   return geometry::compose(s.sole, {0, s.stance == Foot::right ? kHalfSeparation : -kHalfSeparation, 0});
@@ -476,10 +479,13 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
   auto h_of = [&](const Node& n) {
     const Pose2 c = centre(n);
     // the body core applies to states that take planar / T steps, not to the T posture
-    const double d = options_.heuristic == HeuristicKind::euclidean ? std::max(0.0, std::hypot(c.x - goal.x, c.y - goal.y) - tol)
-                     : n.state.context == Context::t_posture ? dijkstra.distance(c.x, c.y)
-                                                              : dijkstra.distance(c.x, c.y, c.theta);
-    return d / heuristic_.v_max;
+    if (options_.heuristic == HeuristicKind::euclidean) return std::max(0.0, std::hypot(c.x - goal.x, c.y - goal.y) - tol) / heuristic_.v_max;
+    // a T posture is followed by a special action, the slowest kind (6-8 s)
+    if (n.state.context == Context::t_posture) return std::max(dijkstra.distance(c.x, c.y) / heuristic_.v_max, heuristic_.special_time);
+    // the way there, or the turn to the goal's heading when that takes longer (near the goal,
+    // where the distance says nothing: without it the search expands every heading there)
+    const double turn = options_.goal_heading_heuristic ? turn_time(c.theta, goal.theta, options_.goal_yaw_tolerance, heuristic_) : 0.0;
+    return std::max(dijkstra.distance(c.x, c.y, c.theta) / heuristic_.v_max, turn);
   };
   auto is_goal = [&](const Node& n) {
     if (n.state.context == Context::t_posture) return false;

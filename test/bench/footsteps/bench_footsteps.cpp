@@ -64,7 +64,9 @@ std::vector<Problem> random_problems(const TerrainMap& map, const FootstepPlanne
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<Problem> out;
   auto pose = [&] { return Pose2{0.2 + 2.1 * u(rng), 0.2 + 2.1 * u(rng), M_PI * (2 * u(rng) - 1)}; };
-  const auto params = planner.heuristic_params();
+  // the problems of the first benchmark (seed 1): connected in the plain Dijkstra graph
+  auto params = planner.heuristic_params();
+  params.walk_and_jump = false;
   for (int attempt = 0; attempt < 100000 && static_cast<int>(out.size()) < count; ++attempt) {
     Problem p{map_index, static_cast<int>(out.size()), pose(), pose()};
     const double d = std::hypot(p.goal.x - p.start.x, p.goal.y - p.start.y);
@@ -163,7 +165,9 @@ int main(int argc, char** argv) {
   app.add_flag("--cpu-time", cpu_time, "limits and times in the planning thread's CPU time (a loaded machine)");
   app.add_flag("--optimal-only", optimal_only, "only compute the missing optimal costs (A*, eps = 1, --optimal-limit) into the cache");
   app.add_flag("--summarize", summarize, "no planning: the table from the last run's per-problem results and the cached optimal costs");
-  bool eager = false, body_aware = false;
+  bool eager = false, body_aware = false, plain_dijkstra = false, no_goal_heading = false;
+  app.add_flag("--plain-dijkstra", plain_dijkstra, "the Dijkstra heuristic without walk regions and jumps (comparison)");
+  app.add_flag("--no-goal-heading", no_goal_heading, "h without the turn to the goal's heading (comparison)");
   app.add_flag("--eager-collision-checks", eager, "IHM tests when successors are generated (the baseline of lazy checks)");
   app.add_flag("--body-aware-heuristic", body_aware, "the Dijkstra heuristic over (cell, heading) where the body core fits");
   double passage_width = 0;
@@ -193,6 +197,8 @@ int main(int argc, char** argv) {
   base.cpu_time_limit = cpu_time;
   base.lazy_collision_checks = !eager;
   base.body_aware_heuristic = body_aware;
+  base.walk_and_jump_heuristic = !plain_dijkstra;
+  base.goal_heading_heuristic = !no_goal_heading;
   ActionSet::Options planar_opts;
   planar_opts.planar_only = true;
 
@@ -298,6 +304,8 @@ int main(int argc, char** argv) {
       // A* with eps = 1, started from the earlier iterations' g-values): no separate A* needed.
       double completed = -1;
       for (const char* h : {"dijkstra", "euclid"}) {
+        // not with the walk-and-jump Dijkstra: it may overestimate (docs), so its eps = 1 is no proof
+        if (std::string(h) == "dijkstra" && base.walk_and_jump_heuristic) continue;
         const auto& r = results[h];
         if (r.ok() && r.epsilon == 1.0 && (completed < 0 || r.cost < completed)) completed = r.cost;
       }

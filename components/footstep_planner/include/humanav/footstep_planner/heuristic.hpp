@@ -18,12 +18,33 @@ const char* heuristic_name(HeuristicKind k);
 /// Speeds and penalties derived from the action set so that neither heuristic overestimates.
 struct HeuristicParams {
   double v_max = 0.15;          // m/s: the fastest progress of the robot centre over any action
-  double elevation_cost = 0.4;  // m (distance-equivalent) per edge that changes height
+  double elevation_cost = 0.4;  // m (distance-equivalent) per edge that changes height next to a bar
+  // m per edge between two places a foot can stand at different heights (a platform's edge):
+  // each such edge takes a special action of its own (onto or down), twice elevation_cost
+  double level_change_cost = 0.8;
+  double foot_width = 0.088;    // m: a place where a foot can stand holds a flat square this wide
+  double flatness = 0.008;      // m: relief of such a square (the planner's footprint limit)
   double max_step_height = 0.075;  // m: edges with a larger height difference are impassable
   double level = 0.005;         // m: height differences up to this are planar
   bool can_change_height = true;   // false for the planar-only set: elevating edges impassable
+  // rad/s: the fastest turn of the robot's heading over any action outside the T posture (a
+  // T-step and the special action after it count as one: together they turn back)
+  double turn_rate = 1.0;
+  double special_time = 0;      // s: the shortest special action (a state in the T posture still has one to do)
+  // Walk regions and jumps (DijkstraHeuristic): the robot walks where it can stand (walk_margin
+  // around the cell flat) and crosses anything else in one move of at most jump_length.
+  bool walk_and_jump = true;
+  double walk_margin = 0.07;    // m: half the side of the flat square a walk cell needs
+  double jump_length = 0.40;    // m: the farthest the centre moves in a T-step and a special action
+  // also jumps without a height change, past narrow spots (off: on the benchmark they open false
+  // short cuts between blocks and platform corners; docs/footstep_planning.md)
+  bool squeeze = false;
   static HeuristicParams for_actions(const ActionSet& actions);
 };
+
+/// Time (s) at least needed to turn from heading `theta` to within `tolerance` of `goal_theta`:
+/// a lower bound of the cost-to-go besides the distance one (the goal has a yaw tolerance).
+double turn_time(double theta, double goal_theta, double tolerance, const HeuristicParams& params);
 
 /// The upper body of every action a state outside the T posture can take (the planar and T steps
 /// of every context, per stance foot), as points of the actions' IHMs (5.3.3) in the frame of the
@@ -47,6 +68,15 @@ struct BodyCore {
 };
 
 /// Dijkstra from the goal over a coarse grid of the heightmap (cell height = highest known cell).
+/// With params.walk_and_jump, first over the walk cells only (where the standing robot fits: the
+/// square of 2 walk_margin around is flat), joined by planar edges at one height and by jumps
+/// along 16 rays to the first walk cell beyond a stretch of other cells (<= jump_length, at most
+/// one rise and one drop: a T-step and a special action, + level_change_cost; with
+/// params.squeeze also none: past a narrow spot); then every other cell from the walk cells with
+/// the plain edges, the walk cells keeping their costs. So two bars closer than the robot's width
+/// are not a corridor, and a place where no special action can start or land is no crossing. Not a
+/// strict lower bound (a gap the robot walks through may hold no walk cell); the body-aware search
+/// below uses the plain edges.
 /// With a BodyCore, also over (cell, heading bin): a heading is passable at a cell unless the
 /// core, placed anywhere in the cell at any heading of the bin, meets terrain that makes the state
 /// a dead end; turning within a cell is free (the heuristic does not charge for turns), so the
@@ -80,6 +110,7 @@ class DijkstraHeuristic {
   int nx_ = 0, ny_ = 0;
   double cell_, origin_x_, origin_y_;
   std::vector<float> cost_;
+  std::vector<uint8_t> standable_;         // per cell: a foot can stand there (standable_cells)
   int bins_ = 0;
   std::vector<uint64_t> blocked_;          // per cell: heading bins where the body does not fit
   std::vector<int> first_interval_;        // per cell (+1 sentinel): its intervals in intervals_

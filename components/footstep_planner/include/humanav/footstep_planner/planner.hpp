@@ -32,6 +32,8 @@ struct PlannerOptions {
   bool cpu_time_limit = false;      // time_limit and the reported times in thread CPU time (benchmarks)
   bool body_aware_heuristic = false; // Dijkstra over (cell, heading) where the body core fits (heuristic.hpp; opt-in, see docs)
   int heuristic_heading_bins = 36;
+  bool goal_heading_heuristic = true;  // Dijkstra: h also >= the turn to the goal's heading (turn_time)
+  bool walk_and_jump_heuristic = true; // Dijkstra over walk regions and jumps (HeuristicParams::walk_and_jump)
   bool lazy_collision_checks = true;  // the IHM test (5.5) of an edge when its target is taken from OPEN
 };
 
