@@ -91,13 +91,13 @@ struct DepthOdometryNode {
     if (s.first)
       component.log().info("first combined cloud ({} points) anchors the corrected frame at ({:.3f}, {:.3f})", s.points, p.x(), p.y());
     else if (!s.fallback.empty())
-      component.log().warn("alignment not used, odometry for this step: {}", s.fallback);
+      component.log().warn("alignment not used, odometry for this step: {} (levelled {:.2f} deg)", s.fallback, s.levelled * 180 / M_PI);
     else
       component.log().info("aligned {} points ({} ground removed) to {} points of the last {} clouds in {:.0f} ms, {:.0f} % overlap, "
-                           "{} of 4 directions (x, y, z, yaw) unconstrained (odometry kept): torso ({:.3f}, {:.3f}) yaw {:.1f} deg, correction z {:+.1f} mm",
+                           "{} of 4 directions (x, y, z, yaw) unconstrained (odometry kept): torso ({:.3f}, {:.3f}) yaw {:.1f} deg, correction z {:+.1f} mm, levelled {:.2f} deg",
                            s.aligned_points, s.ground_points, s.model_points, s.model_clouds, 1e3 * (s.alignment.seconds + s.prepare_seconds), 100 * s.alignment.overlap,
                            s.alignment.degenerate_directions, p.x(), p.y(), humanav::geometry::yaw_of(s.estimate) * 180 / M_PI,
-                           1e3 * s.correction.translation().z());
+                           1e3 * s.correction.translation().z(), s.levelled * 180 / M_PI);
   }
 
   void publish(const dodo::OdometryStep& s) {
