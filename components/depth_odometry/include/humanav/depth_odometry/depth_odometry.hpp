@@ -35,10 +35,7 @@ struct DepthOdometryOptions {
   double max_jump_translation = 0.06;          // m: a correction beyond this is a GICP failure
   double max_jump_rotation = 4.0 * M_PI / 180; // rad
   bool level_with_floor = true;
-  // A floor tilted more than this is not levelled: the IMU tilts a stop by a few tenths of a
-  // degree, while the floor plane a raised view fits far ahead (0.5-2 m, at grazing angles) came
-  // out 2.8 deg off at the passage, and levelling by it put the floor behind 5.6 cm low.
-  double max_level_angle = 1.0 * M_PI / 180;
+  double max_level_angle = 3.0 * M_PI / 180;  // a floor tilted more than this is not levelled (not the floor)
   // Clouds in the target model (the newest first). 1: the previous cloud alone (thesis 5.1).
   // More: each cloud is aligned to the views of the last stops in the corrected frame, so
   // structure hidden for one stop still anchors the next, and while the same structure stays
