@@ -122,15 +122,21 @@ ExecutorOutput FootstepExecutor::start_looking(ExecutorOutput out) {
   return out;
 }
 
+/// One past the last of the plan's next landings within look_ahead of the feet's centre.
+size_t FootstepExecutor::look_ahead_end() const {
+  const Pose2 c = feet_->centre();
+  size_t i = next_;
+  while (i < plan_.size() && std::hypot(plan_[i].pose.x - c.x, plan_[i].pose.y - c.y) <= options_.look_ahead) ++i;
+  return i;
+}
+
 /// A known cell within raise_reach of planned landings (within look_ahead) that is raise_above
 /// higher than the highest of those landings: something the body passes beside, not on. (Steps
 /// the plan climbs are near landings on the tread below them, so they raise nothing.)
 bool FootstepExecutor::tall_obstacle_ahead() const {
   if (!feet_ || !map_ || !have_plan_ || next_ >= plan_.size()) return false;
-  const Pose2 c = feet_->centre();
   std::vector<const PlanStep*> near;
-  for (size_t i = next_; i < plan_.size() && std::hypot(plan_[i].pose.x - c.x, plan_[i].pose.y - c.y) <= options_.look_ahead; ++i)
-    near.push_back(&plan_[i]);
+  for (size_t i = next_, end = look_ahead_end(); i < end; ++i) near.push_back(&plan_[i]);
   const double step = 2 * map_->resolution, r = options_.raise_reach;
   const auto highest_landing_near = [&](double x, double y) {
     double top = -INFINITY;
@@ -161,11 +167,9 @@ double FootstepExecutor::look_centre() const {
   const Pose2 c = feet_->centre();
   const auto bearing_of = [&](const Pose2& p) { return geometry::normalize_angle(std::atan2(p.y - c.y, p.x - c.x) - c.theta); };
   std::optional<double> travel;
-  for (size_t i = next_; i < plan_.size(); ++i) {
+  for (size_t i = next_, end = look_ahead_end(); i < end; ++i) {
     const Pose2& p = plan_[i].pose;
-    const double d = std::hypot(p.x - c.x, p.y - c.y);
-    if (d > options_.look_ahead) break;
-    if (!travel && d >= options_.travel_look_distance) travel = bearing_of(p);
+    if (!travel && std::hypot(p.x - c.x, p.y - c.y) >= options_.travel_look_distance) travel = bearing_of(p);
     if (map_ && map_->height_at(p.x, p.y)) continue;   // known (cells off the map count as unknown)
     if (map_) return std::clamp(bearing_of(p), -options_.max_look_yaw, options_.max_look_yaw);
   }

@@ -167,6 +167,7 @@ class FootstepExecutor {
   bool feet_together() const;
   bool at_goal() const;
   double look_centre() const;
+  size_t look_ahead_end() const;   // needs feet_
   bool tall_obstacle_ahead() const;
   HeadCommand head(double yaw, double seconds);
 
