@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 namespace nav = humanav::navigator;
 using humanav::geometry::Pose2;
@@ -47,9 +48,28 @@ std::vector<nav::PlanStep> straight_plan(int steps, double length = 0.08) {
   return plan;
 }
 
+/// A 2 x 2 m heightmap at 1 cm from (-1, -1): height(x, y) at each cell centre, NaN unknown.
+std::shared_ptr<humanav::grid::HeightGrid> map_of(const std::function<float(double, double)>& height) {
+  auto map = std::make_shared<humanav::grid::HeightGrid>(humanav::grid::HeightGrid::unknown(0.01, -1, -1, 200, 200));
+  for (int y = 0; y < map->height; ++y)
+    for (int x = 0; x < map->width; ++x) {
+      const float h = height(map->center_x(x), map->center_y(y));
+      if (std::isnan(h)) continue;
+      map->heights[map->index(x, y)] = h;
+      map->variances[map->index(x, y)] = 1e-4f;
+    }
+  return map;
+}
+
 class Harness {
  public:
   explicit Harness(nav::FootstepExecutorOptions o = {}) : executor(o) { executor.on_feet(robot.feet); }
+
+  /// The heightmap the executor has, and gets again after every stop's views.
+  void set_map(std::shared_ptr<const humanav::grid::HeightGrid> m) {
+    map = std::move(m);
+    executor.on_heightmap(0, map);
+  }
 
   /// Runs the clock for `seconds` in 10 ms ticks; answers walks, measurements and heightmaps.
   void run(double seconds) {
@@ -291,14 +311,7 @@ TEST(FootstepExecutor, TurnsTheViewsTowardUnknownTerrainAlongThePlan) {
   nav::FootstepExecutorOptions o;
   Harness h(o);
   // Known floor everywhere except to the robot's left front.
-  auto map = std::make_shared<humanav::grid::HeightGrid>(humanav::grid::HeightGrid::unknown(0.01, -1, -1, 200, 200));
-  for (int y = 0; y < 200; ++y)
-    for (int x = 0; x < 200; ++x) {
-      const double wx = map->center_x(x), wy = map->center_y(y);
-      if (!(wx > 0.1 && wy > 0.05)) map->heights[map->index(x, y)] = 0, map->variances[map->index(x, y)] = 1e-4;
-    }
-  h.map = map;
-  h.executor.on_heightmap(0, map);
+  h.set_map(map_of([](double x, double y) { return x > 0.1 && y > 0.05 ? NAN : 0.0f; }));
   h.handle(h.executor.on_goal(goal_at(0.3, 0.3)));
   h.run(6.0);
   // A plan that walks diagonally left into the unknown corner, facing ahead.
@@ -320,11 +333,8 @@ TEST(FootstepExecutor, TurnsTheViewsTowardUnknownTerrainAlongThePlan) {
 TEST(FootstepExecutor, WalkingSidewaysTheViewsLookAlongTheWay) {
   nav::FootstepExecutorOptions o;
   Harness h(o);
-  auto map = std::make_shared<humanav::grid::HeightGrid>(humanav::grid::HeightGrid::unknown(0.01, -1, -1, 200, 200));
-  std::fill(map->heights.begin(), map->heights.end(), 0.0f);   // all known: no unknown area to look at
-  std::fill(map->variances.begin(), map->variances.end(), 1e-4f);
-  h.map = map;
-  h.executor.on_heightmap(0, map);
+  const auto map = map_of([](double, double) { return 0.0f; });   // all known: no unknown area to look at
+  h.set_map(map);
   h.handle(h.executor.on_goal(goal_at(0, 0.5)));
   h.run(6.0);
   // Sideways to the left, 8 cm per step pair, facing ahead (+x).
@@ -341,8 +351,7 @@ TEST(FootstepExecutor, WalkingSidewaysTheViewsLookAlongTheWay) {
   EXPECT_NEAR(centre, o.max_travel_look_yaw, 1e-9) << "the way goes left at 90 deg: the views turn as far as allowed";
   // Forward plans keep looking straight ahead.
   Harness ahead(o);
-  ahead.map = map;
-  ahead.executor.on_heightmap(0, map);
+  ahead.set_map(map);
   ahead.handle(ahead.executor.on_goal(goal_at(0.4)));
   ahead.run(6.0);
   ahead.handle(ahead.executor.on_plan(ahead.requests.at(0).id, straight_plan(8)));
@@ -354,15 +363,8 @@ TEST(FootstepExecutor, RaisesEveryOtherStopsViewsBesideAnObstacleTallerThanItSte
   nav::FootstepExecutorOptions o;
   Harness h(o);
   // Floor, and a 12 cm block 0.15 m beside the straight path from x 0.3 on (a passage wall).
-  auto map = std::make_shared<humanav::grid::HeightGrid>(humanav::grid::HeightGrid::unknown(0.01, -1, -1, 200, 200));
-  for (int y = 0; y < 200; ++y)
-    for (int x = 0; x < 200; ++x) {
-      const double wx = map->center_x(x), wy = map->center_y(y);
-      map->heights[map->index(x, y)] = wx > 0.3 && wy > 0.2 && wy < 0.4 ? 0.12f : 0.0f;
-      map->variances[map->index(x, y)] = 1e-4;
-    }
-  h.map = map;
-  h.executor.on_heightmap(0, map);
+  const auto block = [](double x, double y) { return x > 0.3 && y > 0.2 && y < 0.4; };
+  h.set_map(map_of([&](double x, double y) { return block(x, y) ? 0.12f : 0.0f; }));
   h.handle(h.executor.on_goal(goal_at(0.64)));
   h.run(6.0);
   ASSERT_EQ(h.heads.size(), 3u);
@@ -382,10 +384,7 @@ TEST(FootstepExecutor, RaisesEveryOtherStopsViewsBesideAnObstacleTallerThanItSte
 
   // A 6 cm bar is stepped over: it needs no raised views.
   Harness bar(o);
-  auto low = std::make_shared<humanav::grid::HeightGrid>(*map);
-  for (float& v : low->heights) v = v > 0 ? 0.06f : 0.0f;
-  bar.map = low;
-  bar.executor.on_heightmap(0, low);
+  bar.set_map(map_of([&](double x, double y) { return block(x, y) ? 0.06f : 0.0f; }));
   bar.handle(bar.executor.on_goal(goal_at(0.64)));
   bar.run(6.0);
   bar.handle(bar.executor.on_plan(bar.requests.at(0).id, straight_plan(8)));
@@ -394,14 +393,8 @@ TEST(FootstepExecutor, RaisesEveryOtherStopsViewsBesideAnObstacleTallerThanItSte
 
   // Two 5 cm steps up to a 10 cm landing that the plan climbs: no raised views either.
   Harness steps(o);
-  auto treads = std::make_shared<humanav::grid::HeightGrid>(*map);
-  for (int y = 0; y < treads->height; ++y)
-    for (int x = 0; x < treads->width; ++x) {
-      const double wx = treads->center_x(x);
-      treads->heights[treads->index(x, y)] = wx >= 0.5 ? 0.10f : wx >= 0.2 ? 0.05f : 0.0f;
-    }
-  steps.map = treads;
-  steps.executor.on_heightmap(0, treads);
+  const auto treads = map_of([](double x, double) { return x >= 0.5 ? 0.10f : x >= 0.2 ? 0.05f : 0.0f; });
+  steps.set_map(treads);
   steps.handle(steps.executor.on_goal(goal_at(0.64)));
   steps.run(6.0);
   auto climb = straight_plan(8);
