@@ -455,10 +455,9 @@ TEST(Planner, TabulatedLandingsAgreeWithSnappingFromScratch) {
 // 5.5.4). The heightmap is the world rasterised at 4 mm (the arm boxes make the 2.5D map 0.40 m
 // high beside a slot). In a 0.22 m slot (the world's first design) no action is collision-free
 // even sideways (the IHMs of a sideways step reach ~11 cm ahead of and behind the centre, plus the
-// 8 mm margin); the planner needs ~0.26 m (docs/footstep_planning.md), which the world now has. The
-// plan is tested on the passage widened to 0.28 m (found faster), the body-aware heuristic on the
-// world's first passage (0.22 m; the world's is now 0.30 m, where the conservative core test
-// blocks nothing).
+// 8 mm margin); the planner needs ~0.26 m (docs/footstep_planning.md), and the world now has
+// 0.30 m. The plan is tested on the world's passage, the body-aware heuristic on the world's first
+// passage (0.22 m; at 0.30 m the conservative core test blocks nothing).
 TEST(Heuristic, BodyAwareDijkstraBlocksFacingForwardInTheNarrowPassage) {
   const TerrainMap map = worlds::clutter_passage_map_narrowed(0.22);
   const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
@@ -473,7 +472,7 @@ TEST(Heuristic, BodyAwareDijkstraBlocksFacingForwardInTheNarrowPassage) {
 }
 
 TEST(Planner, TurnsSidewaysThroughTheClutterCoursePassage) {
-  const TerrainMap map = worlds::clutter_passage_map(0.28);
+  const TerrainMap map = worlds::clutter_passage_map(0.30);   // the world's own slot
   PlannerOptions o;
   o.time_limit = 30;   // generous: a test, not a benchmark (bench_footsteps --passage times it)
   o.cpu_time_limit = true;

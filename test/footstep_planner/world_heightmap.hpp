@@ -35,7 +35,7 @@ inline TerrainMap world_heightmap(const std::string& name, double x0, double y0,
 }
 
 /// The clutter course's narrow passage (x 4.4-4.7, centred on y = 1) over x 3.5-5.5, y 0.4-1.6,
-/// with the slot widened to `width` where that is more than the world's 0.26 m.
+/// with the slot widened to `width` where that is more than the world's 0.30 m.
 inline TerrainMap clutter_passage_map(double width, double resolution = 0.004) {
   TerrainMap map = world_heightmap("clutter_course", 3.5, 0.4, 5.5, 1.6, resolution);
   for (int iy = 0; iy < map.height; ++iy)
