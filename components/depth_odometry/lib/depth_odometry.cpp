@@ -62,9 +62,7 @@ void DepthOdometry::add_to_model(PreparedCloud&& cloud, double head_pitch) {
   while (model_.size() > static_cast<size_t>(std::max(1, options_.model_clouds))) {
     // Keep the newest dropped cloud of a pitch no other kept cloud has (a raised one among low ones).
     const double pitch = model_pitch_.back();
-    const bool kept = std::any_of(model_pitch_.begin(), model_pitch_.end() - 1, [&](double p) {
-      return std::abs(p - pitch) <= options_.views.yaw_tolerance;
-    });
+    const bool kept = std::any_of(model_pitch_.begin(), model_pitch_.end() - 1, [&](double p) { return options_.views.same_angle(p, pitch); });
     if (!kept) other_pitch_ = std::move(model_.back()), other_pitch_value_ = pitch;
     model_.pop_back();
     model_pitch_.pop_back();
@@ -72,7 +70,7 @@ void DepthOdometry::add_to_model(PreparedCloud&& cloud, double head_pitch) {
 }
 
 PreparedCloud& DepthOdometry::target_for(double head_pitch, size_t& clouds) {
-  const auto same = [&](double p) { return std::abs(p - head_pitch) <= options_.views.yaw_tolerance; };
+  const auto same = [&](double p) { return options_.views.same_angle(p, head_pitch); };
   const bool with_other = options_.match_view_pitch && other_pitch_ && same(other_pitch_value_) &&
                           std::none_of(model_pitch_.begin(), model_pitch_.end(), same);
   if (!target_ || with_other != target_with_other_) {

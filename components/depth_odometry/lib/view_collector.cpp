@@ -165,7 +165,7 @@ CloudResult ViewCollector::add_cloud(int64_t stamp_ns, const std::string& frame,
   // toward unknown terrain): two views view_yaw either side of it, i.e. 2 view_yaw apart.
   for (auto it = candidates_.begin(); it != candidates_.end(); ++it) {
     const double apart = std::abs(it->head_yaw - view->head_yaw), centre = 0.5 * (it->head_yaw + view->head_yaw);
-    if (std::abs(it->head_pitch - view->head_pitch) > options_.yaw_tolerance) continue;   // a low and a raised view
+    if (!options_.same_angle(it->head_pitch, view->head_pitch)) continue;   // a low and a raised view
     if (std::abs(apart - 2 * options_.view_yaw) > 2 * options_.yaw_tolerance || std::abs(centre) > options_.max_centre_yaw) continue;
     r.combined = combine(*it, *view);
     last_combined_torso_ = torso;
@@ -175,7 +175,7 @@ CloudResult ViewCollector::add_cloud(int64_t stamp_ns, const std::string& frame,
   }
   // Keep the newest view per head direction.
   std::erase_if(candidates_, [&](const View& v) {
-    return std::abs(v.head_yaw - view->head_yaw) <= options_.yaw_tolerance && std::abs(v.head_pitch - view->head_pitch) <= options_.yaw_tolerance;
+    return options_.same_angle(v.head_yaw, view->head_yaw) && options_.same_angle(v.head_pitch, view->head_pitch);
   });
   if (candidates_.size() >= kMaxCandidates) candidates_.erase(candidates_.begin());
   r.not_used = "kept as a view (head yaw " + std::to_string(static_cast<int>(std::lround(yaw * 180 / M_PI))) +

@@ -23,6 +23,7 @@
 #include <pcl/point_types.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -43,6 +44,8 @@ struct ViewOptions {
   double still_rotation = 1.0 * M_PI / 180;    // rad over settle_s
   double min_range = 0.3, max_range = 4.0;     // m: points used (the Xtion's useful range, nao.md)
   std::string head_yaw_joint = "HeadYaw", head_pitch_joint = "HeadPitch";
+  /// Two head angles (yaw or pitch) that count as one direction.
+  bool same_angle(double a, double b) const { return std::abs(a - b) <= yaw_tolerance; }
 };
 
 /// Why the options are unusable (empty when fine).
