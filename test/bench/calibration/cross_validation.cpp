@@ -325,21 +325,27 @@ CrossValidationResult cross_validate(const CalibrationModel& model, const Calibr
                      noise.detector_sigma_px, noise.encoder_sigma_rad * 180.0 / M_PI);
     }
 
-    // Everything: the reference of the 1.5x target.
-    CalibrationParameters estimate;
-    if (o.outliers_only) {   // diagnostic: only the O_D 60 set and the outlier experiment
-      const auto od_60 = pick(split.training, select(model, split, initial, ObservabilityIndex::D, 60, noise, whole,
-                                                     o.restarts, seed), 60);
+    // Fig. 2.6: k of the 60 O_D-selected measurements corrupted, solved with the Huber loss and
+    // (unless `with_quadratic` is false: NaN) with the quadratic one.
+    const auto outlier_experiment = [&](const auto& od_60, bool with_quadratic) {
       for (size_t k = 0; k < o.corrupted.size(); ++k) {
         std::vector<int> replaced;
         const auto noisy = corrupted(od_60, o.corrupted[k], initial.intrinsics, seed + 31 * k, &replaced);
         if (o.diagnose_outliers && o.corrupted[k] > 0)
           diagnose_robust_solve(model, initial, truth, noisy, replaced, split.validation,
                                 solve_options(noise, whole, Loss::huber), f, o.corrupted[k]);
-        r.huber.add(static_cast<int>(k),
-                    validated(model, initial, noisy, split.validation, solve_options(noise, whole, Loss::huber)));
-        r.quadratic.add(static_cast<int>(k), std::nan(""));
+        r.huber.add(static_cast<int>(k), validated(model, initial, noisy, split.validation, solve_options(noise, whole, Loss::huber)));
+        r.quadratic.add(static_cast<int>(k),
+                        with_quadratic ? validated(model, initial, noisy, split.validation, solve_options(noise, whole, Loss::quadratic))
+                                       : std::nan(""));
       }
+    };
+
+    // Everything: the reference of the 1.5x target.
+    CalibrationParameters estimate;
+    if (o.outliers_only) {   // diagnostic: only the O_D 60 set and the outlier experiment
+      outlier_experiment(pick(split.training, select(model, split, initial, ObservabilityIndex::D, 60, noise, whole,
+                                                     o.restarts, seed), 60), false);
       log(o, "outliers only", f, elapsed());
       continue;
     }
@@ -396,17 +402,7 @@ CrossValidationResult cross_validate(const CalibrationModel& model, const Calibr
     }
     validated_count += split.validation.size();
 
-    // Fig. 2.6: k of the 60 O_D-selected measurements corrupted.
-    for (size_t k = 0; k < o.corrupted.size(); ++k) {
-      std::vector<int> replaced;
-      const auto noisy = corrupted(od_60, o.corrupted[k], initial.intrinsics, seed + 31 * k, &replaced);
-      if (o.diagnose_outliers && o.corrupted[k] > 0)
-        diagnose_robust_solve(model, initial, truth, noisy, replaced, split.validation,
-                              solve_options(noise, whole, Loss::huber), f, o.corrupted[k]);
-      r.huber.add(static_cast<int>(k), validated(model, initial, noisy, split.validation, solve_options(noise, whole, Loss::huber)));
-      r.quadratic.add(static_cast<int>(k),
-                      validated(model, initial, noisy, split.validation, solve_options(noise, whole, Loss::quadratic)));
-    }
+    outlier_experiment(od_60, true);
     log(o, "outliers", f, elapsed());
 
     // Fig. 2.5: arms and legs on their own.
