@@ -42,6 +42,12 @@ dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
   o.model_clouds = p.get_in_range("model_clouds", o.model_clouds, 1, 20,
                                   "clouds in the target model (1: the previous cloud only, thesis 5.1)");
   o.level_with_floor = p.get("level_with_floor", o.level_with_floor, "rotate the estimate so that the floor found is level");
+  o.match_view_pitch = p.get("match_view_pitch", o.match_view_pitch,
+                             "a raised cloud's target also holds the newest earlier cloud at its head pitch");
+  o.hold_floor_height = p.get("hold_floor_height", o.hold_floor_height,
+                              "keep the robot on the previous stop's floor when the floor under it changed by at most max_floor_change");
+  o.max_floor_change = p.get_in_range("max_floor_change", o.max_floor_change, 0.0, 0.05,
+                                      "m per stop: a larger change of the floor under the robot is a new surface (a step)");
   o.max_jump_translation = p.get_in_range("max_jump_translation", o.max_jump_translation, 0.001, 1.0,
                                           "m, a larger correction falls back to odometry");
   o.max_jump_rotation = M_PI / 180 * p.get_in_range("max_jump_rotation_deg", o.max_jump_rotation * 180 / M_PI, 0.01, 45.0,
@@ -91,13 +97,14 @@ struct DepthOdometryNode {
     if (s.first)
       component.log().info("first combined cloud ({} points) anchors the corrected frame at ({:.3f}, {:.3f})", s.points, p.x(), p.y());
     else if (!s.fallback.empty())
-      component.log().warn("alignment not used, odometry for this step: {} (levelled {:.2f} deg)", s.fallback, s.levelled * 180 / M_PI);
+      component.log().warn("alignment not used, odometry for this step: {} (levelled {:.2f} deg, floor held {:+.1f} mm)", s.fallback,
+                           s.levelled * 180 / M_PI, 1e3 * s.floor_held);
     else
       component.log().info("aligned {} points ({} ground removed) to {} points of the last {} clouds in {:.0f} ms, {:.0f} % overlap, "
-                           "{} of 4 directions (x, y, z, yaw) unconstrained (odometry kept): torso ({:.3f}, {:.3f}) yaw {:.1f} deg, correction z {:+.1f} mm, levelled {:.2f} deg",
+                           "{} of 4 directions (x, y, z, yaw) unconstrained (odometry kept): torso ({:.3f}, {:.3f}) yaw {:.1f} deg, correction z {:+.1f} mm, levelled {:.2f} deg, floor held {:+.1f} mm",
                            s.aligned_points, s.ground_points, s.model_points, s.model_clouds, 1e3 * (s.alignment.seconds + s.prepare_seconds), 100 * s.alignment.overlap,
                            s.alignment.degenerate_directions, p.x(), p.y(), humanav::geometry::yaw_of(s.estimate) * 180 / M_PI,
-                           1e3 * s.correction.translation().z(), s.levelled * 180 / M_PI);
+                           1e3 * s.correction.translation().z(), s.levelled * 180 / M_PI, 1e3 * s.floor_held);
   }
 
   void publish(const dodo::OdometryStep& s) {

@@ -130,6 +130,58 @@ TEST_F(Fixture, WallsWithoutTopsLeaveTheHeightToOdometry) {
   EXPECT_NEAR(steps[0].estimate.translation().z(), odom.translation().z(), 0.001);   // z: odometry's
 }
 
+TEST_F(Fixture, OdometrysHeightErrorOnTheSameFloorIsRemoved) {
+  // FK odometry's height drifts on flat floor; nothing but the floor shows it (walls without
+  // tops: GICP keeps odometry's z). The floor under the robot keeps the previous stop's height.
+  test::SyntheticWorld walls;
+  walls.boxes = {{{0.9, -1.0, 0}, {1.0, 1.0, 1.0}}, {{0.3, 0.45, 0}, {0.9, 0.55, 1.0}}};
+  for (bool hold : {true, false}) {
+    dodo::DepthOdometryOptions o;
+    o.hold_floor_height = hold;
+    dodo::DepthOdometry d(model, o);
+    ASSERT_EQ(stop(d, kSecond, walls, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
+    const Pose3 truth = standing(0.15, 0.0, 0), odom = pose_from_xyz_rpy(0.16, 0.01, 0.31 + 0.008, 0, 0, 0);
+    auto steps = stop(d, 4 * kSecond, walls, odom, truth);
+    ASSERT_EQ(steps.size(), 1u);
+    const double z_error = steps[0].estimate.translation().z() - truth.translation().z();
+    if (hold) {
+      EXPECT_NEAR(z_error, 0.0, 0.002);
+      EXPECT_NEAR(steps[0].floor_held, -0.008, 0.002);
+    } else {
+      EXPECT_NEAR(z_error, 0.008, 0.002);   // what it was before: odometry's
+      EXPECT_EQ(steps[0].floor_held, 0.0);
+    }
+  }
+}
+
+TEST_F(Fixture, AStepOntoIsANewSurfaceAtTheHeightThePreviousCloudSawIt) {
+  // The robot climbs a 5 cm platform: odometry measures the climb (a new surface, no drift) with
+  // an error of its own, which the platform as the previous stop saw it removes; on the platform
+  // the next stop's drift is removed against the platform, not the floor.
+  test::SyntheticWorld platform;
+  platform.boxes = {{{1.0, -1.5, 0}, {3.0, 1.5, 0.05}}};
+  const auto on_platform = [](double x, double z_error) { return pose_from_xyz_rpy(x, 0, 0.36 + z_error, 0, 0, 0); };
+  for (bool hold : {true, false}) {
+    dodo::DepthOdometryOptions o;
+    o.hold_floor_height = hold;
+    dodo::DepthOdometry d(model, o);
+    ASSERT_EQ(stop(d, kSecond, platform, standing(0.75, 0, 0), standing(0.75, 0, 0)).size(), 1u);
+    auto climbed = stop(d, 4 * kSecond, platform, on_platform(1.15, 0.012), on_platform(1.15, 0));
+    ASSERT_EQ(climbed.size(), 1u);
+    auto next = stop(d, 7 * kSecond, platform, on_platform(1.3, 0.02), on_platform(1.3, 0));
+    ASSERT_EQ(next.size(), 1u);
+    const double climbed_error = climbed[0].estimate.translation().z() - 0.36, next_error = next[0].estimate.translation().z() - 0.36;
+    if (hold) {
+      EXPECT_NEAR(climbed[0].floor_held, -0.012, 0.003);
+      EXPECT_NEAR(climbed_error, 0.0, 0.003);
+      EXPECT_NEAR(next[0].floor_held, -0.008, 0.003);
+      EXPECT_NEAR(next_error, 0.0, 0.003);
+    } else {
+      EXPECT_GT(next_error, 0.015);   // odometry's
+    }
+  }
+}
+
 TEST_F(Fixture, ARaisedCloudAlsoMeetsTheLastRaisedOne) {
   // Low, raised, low, raised views at four stops: each cloud's target is the previous cloud and,
   // at another pitch than its own, the newest earlier cloud at its pitch (match_view_pitch).
@@ -317,6 +369,9 @@ TEST(DepthOdometryOptions, AreValidated) {
   EXPECT_NE(dodo::validate(o), "");
   o = {};
   o.model_clouds = 0;
+  EXPECT_NE(dodo::validate(o), "");
+  o = {};
+  o.max_floor_change = -0.01;
   EXPECT_NE(dodo::validate(o), "");
 }
 

@@ -23,14 +23,8 @@ inline TerrainMap world_heightmap(const std::string& name, double x0, double y0,
   geometry.update(0.0);
   TerrainMap map = TerrainMap::flat(x1 - x0, y1 - y0, resolution, x0, y0);
   for (int iy = 0; iy < map.height; ++iy)
-    for (int ix = 0; ix < map.width; ++ix) {
-      const double x = map.centre_x(ix), y = map.centre_y(iy);
-      float top = 0;
-      for (const auto& body : geometry.bodies())
-        if (auto extent = sim::vertical_extent(body.solid, body.world_from_solid, x, y))
-          top = std::max(top, static_cast<float>(extent->second));
-      map.at(ix, iy) = top;
-    }
+    for (int ix = 0; ix < map.width; ++ix)
+      map.at(ix, iy) = static_cast<float>(std::max(0.0, geometry.top_height(map.centre_x(ix), map.centre_y(iy)).value_or(0.0)));
   return map;
 }
 

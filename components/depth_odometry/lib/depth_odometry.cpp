@@ -12,6 +12,8 @@ std::string validate(const DepthOdometryOptions& o) {
   if (o.model_clouds < 1 || o.model_clouds > 20) return "model_clouds must be in [1, 20]";
   if (!(o.max_jump_translation > 0) || !(o.max_jump_rotation > 0)) return "max_jump_translation and max_jump_rotation must be positive";
   if (!(o.max_level_angle > 0)) return "max_level_angle must be positive";
+  if (!(o.max_floor_change >= 0) || !(o.max_floor_below_sole > 0))
+    return "max_floor_change must be non-negative and max_floor_below_sole positive";
   return "";
 }
 
@@ -51,6 +53,47 @@ geometry::Pose3 DepthOdometry::levelled(const geometry::Pose3& k, const Eigen::V
   level.linear() = Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   level.translation() = pivot - level.linear() * pivot;
   return level * k;
+}
+
+std::optional<double> DepthOdometry::floor_below_sole(const PreparedCloud& prepared, const CombinedCloud& cloud) const {
+  const Eigen::Vector3d sole = cloud.stance_sole_in_odom.translation();
+  const Eigen::Vector4d& plane = prepared.ground_plane;
+  if (!prepared.ground_found || std::abs(plane.z()) < 0.5) return std::nullopt;
+  const double below = sole.z() + (plane.x() * sole.x() + plane.y() * sole.y() + plane.w()) / plane.z();
+  if (std::abs(below) > options_.max_floor_below_sole) return std::nullopt;
+  return below;
+}
+
+void DepthOdometry::hold_floor(double below_sole, const CombinedCloud& cloud, const geometry::Pose3& guess, OdometryStep& s) {
+  const Eigen::Vector3d sole = cloud.stance_sole_in_odom.translation();
+  // Corrections are rigid: the floor lies as far below the corrected sole as below odometry's.
+  const double height = (correction_ * sole).z() - below_sole;
+  // Whether this is the same surface is odometry's call (the guess): GICP's z is the uncertain one.
+  const double moved = (guess * sole).z() - below_sole - (floor_height_ ? *floor_height_ : 0.0);
+  if (floor_height_ && std::abs(moved) <= options_.max_floor_change) {
+    s.floor_held = *floor_height_ - height;
+    correction_.translation().z() += s.floor_held;
+    return;
+  }
+  // A new surface (a step onto or down): the previous cloud saw it where the robot now stands.
+  if (const auto seen = surface_seen_at((correction_ * sole).head<2>(), height)) {
+    s.floor_held = *seen - height;
+    correction_.translation().z() += s.floor_held;
+    floor_height_ = *seen;
+    return;
+  }
+  floor_height_ = height;   // the first stop, or a surface not seen before
+}
+
+std::optional<double> DepthOdometry::surface_seen_at(const Eigen::Vector2d& xy, double near_z) const {
+  if (model_.empty()) return std::nullopt;
+  std::vector<double> z;
+  const double r2 = options_.surface_radius * options_.surface_radius;
+  for (const auto& p : *model_.front().points)
+    if ((Eigen::Vector2d(p.x, p.y) - xy).squaredNorm() <= r2 && std::abs(p.z - near_z) <= options_.max_surface_offset) z.push_back(p.z);
+  if (z.size() < options_.min_surface_points) return std::nullopt;
+  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+  return z[z.size() / 2];
 }
 
 void DepthOdometry::add_to_model(PreparedCloud&& cloud, double head_pitch) {
@@ -94,7 +137,10 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   s.prepare_seconds = thread_seconds() - t0;
   s.ground_points = prepared.ground_points;
   s.aligned_points = prepared.points->size();
-  const bool level = options_.level_with_floor && prepared.ground_found;
+  // The plane ground removal found is the floor only where the robot stands on it (on a narrow
+  // tread it can be a stray plane a few centimetres off, whose tilt means nothing).
+  const auto below_sole = floor_below_sole(prepared, cloud);
+  const bool level = options_.level_with_floor && below_sole;
   // (5.1) x_t = x_{t-1} (+) odometry delta, i.e. K_{t-1}; levelled first when GICP keeps the tilt.
   const bool level_first = level && !options_.aligner.estimate_tilt;
   const geometry::Pose3 guess = level_first ? levelled(correction_, prepared.ground_normal, cloud, s.levelled) : correction_;
@@ -114,6 +160,7 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   previous_seen_ = true;
   correction_ = s.aligned ? s.alignment.transform : guess;
   if (level && !level_first) correction_ = levelled(correction_, prepared.ground_normal, cloud, s.levelled);
+  if (options_.hold_floor_height && below_sole) hold_floor(*below_sole, cloud, guess, s);
   s.correction = correction_;
   s.estimate = correction_ * cloud.torso_in_odom;
   s.stance_sole = correction_ * cloud.stance_sole_in_odom;

@@ -186,4 +186,12 @@ std::optional<double> SceneGeometry::surface_height(double x, double y, double b
   return best;
 }
 
+std::optional<double> SceneGeometry::top_height(double x, double y) const {
+  std::optional<double> best;
+  for (const auto& body : bodies_)
+    if (auto extent = vertical_extent(body.solid, body.world_from_solid, x, y); extent && (!best || extent->second > *best))
+      best = extent->second;
+  return best;
+}
+
 }  // namespace humanav::sim

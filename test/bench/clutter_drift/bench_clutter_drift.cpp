@@ -93,15 +93,16 @@ Eigen::Vector3d step_position_error(const ClutterDriftResult& r, size_t i, human
 }
 
 void print_table(const ClutterDriftResult& r, const Summary& s) {
-  std::printf("%4s %7s %8s %8s %8s %9s %7s %7s %7s %7s %8s %8s %9s %s\n", "stop", "walked", "odo cm", "odo deg", "depth cm", "depth deg",
-              "odo dψ", "dep dψ", "dep dx", "dep dy", "align s", "plain s", "map ms", "alignment");
+  std::printf("%4s %7s %8s %8s %8s %9s %7s %7s %7s %7s %7s %7s %8s %8s %9s %s\n", "stop", "walked", "odo cm", "odo deg", "depth cm",
+              "depth deg", "odo dψ", "dep dψ", "dep dx", "dep dy", "odo z", "dep z", "align s", "plain s", "map ms", "alignment");
   for (size_t i = 0; i < r.stops.size(); ++i) {
     const auto& st = r.stops[i];
     const Eigen::Vector3d dp = step_position_error(r, i, &Stop::estimate);
-    std::printf("%4zu %7.3f %8.2f %8.2f %8.2f %9.2f %7.2f %7.2f %7.2f %7.2f %8.3f %8.3f %9.2f %s\n", i, st.walked,
+    std::printf("%4zu %7.3f %8.2f %8.2f %8.2f %9.2f %7.2f %7.2f %7.2f %7.2f %7.2f %7.2f %8.3f %8.3f %9.2f %s\n", i, st.walked,
                 100 * humanav::bench::xy_error(st, st.odometry), kDeg * humanav::bench::yaw_error(st, st.odometry),
                 100 * humanav::bench::xy_error(st, st.estimate), kDeg * humanav::bench::yaw_error(st, st.estimate),
                 step_yaw_error(r, i, &Stop::odometry), step_yaw_error(r, i, &Stop::estimate), dp.x(), dp.y(),
+                100 * st.odometry_sole_z_error, 100 * st.sole_z_error,
                 st.alignment_s, st.plain_alignment_s, st.heightmap_ms,
                 i == 0 ? "first" : st.aligned ? "GICP" : ("fallback: " + st.fallback).c_str());
   }
@@ -116,6 +117,10 @@ void print_table(const ClutterDriftResult& r, const Summary& s) {
   std::printf("%-34s %10.3f\n", "plain GICP on raw clouds s (median)", s.plain_s);
   std::printf("%-34s %10.1f\n", "speed-up over plain GICP (ratio)", s.ratio());
   std::printf("%-34s %10.2f %10s %10.0f\n", "heightmap update ms (median)", s.heightmap_ms, "<= 20", 70.0);
+  const auto& e = r.heightmap_error;
+  std::printf("%-34s %10.1f\n", "heightmap error mm (median |e|)", e.median_abs_mm);
+  std::printf("%-34s %10.1f\n", "heightmap floor error mm (median)", e.floor_median_mm);
+  std::printf("%-34s %10.1f\n", "heightmap floor error mm (p95 |e|)", e.floor_p95_abs_mm);
   std::printf("walked %.2f m in %zu stops; %d aligned, %d fell back to odometry; %u collisions, %u falls%s%s\n", r.walked(),
               r.stops.size(), s.aligned, s.fallbacks, r.collisions, r.falls, r.error.empty() ? "" : "; COURSE FAILED: ",
               r.error.c_str());
@@ -141,6 +146,12 @@ void write_json(const ClutterDriftResult& r, const Summary& s, const humanav::be
       << "  \"plain_gicp_alignment_s_median\": " << num(s.plain_s) << ",\n"
       << "  \"alignment_speed_ratio\": " << num(s.ratio()) << ",\n"
       << "  \"heightmap_update_ms_median\": " << num(s.heightmap_ms) << ",\n"
+      << "  \"heightmap_error_median_abs_mm\": " << num(r.heightmap_error.median_abs_mm) << ",\n"
+      << "  \"heightmap_error_p95_abs_mm\": " << num(r.heightmap_error.p95_abs_mm) << ",\n"
+      << "  \"heightmap_floor_error_median_mm\": " << num(r.heightmap_error.floor_median_mm) << ",\n"
+      << "  \"heightmap_floor_error_median_abs_mm\": " << num(r.heightmap_error.floor_median_abs_mm) << ",\n"
+      << "  \"heightmap_floor_error_p95_abs_mm\": " << num(r.heightmap_error.floor_p95_abs_mm) << ",\n"
+      << "  \"hold_floor_height\": " << (o.depth.hold_floor_height ? "true" : "false") << ",\n"
       << "  \"model_clouds\": " << o.depth.model_clouds << ",\n  \"estimate_tilt\": " << (o.depth.aligner.estimate_tilt ? "true" : "false") << ",\n"
       << "  \"aligned_stops\": " << s.aligned << ",\n  \"fallback_stops\": " << s.fallbacks << ",\n"
       << "  \"collisions\": " << r.collisions << ",\n  \"falls\": " << r.falls << ",\n"
@@ -217,7 +228,10 @@ int main(int argc, char** argv) {
   app.add_flag("--planar", planar, "GICP solves x, y, z, yaw only, the floor levels the guess first (AlignerOptions::estimate_tilt off)");
   bool no_level = false;
   app.add_flag("--no-level", no_level, "do not level the estimate with the floor");
+  bool no_hold_floor = false;
+  app.add_flag("--no-hold-floor", no_hold_floor, "leave the height to GICP and odometry (DepthOdometryOptions::hold_floor_height off)");
   CLI11_PARSE(app, argc, argv);
+  options.depth.hold_floor_height = !no_hold_floor;
   options.plain_gicp = !no_plain;
   options.depth.level_with_floor = !no_level;
   if (planar) options.depth.aligner.estimate_tilt = false;

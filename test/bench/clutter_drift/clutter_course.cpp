@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <optional>
 #include <stdexcept>
 
@@ -38,7 +39,8 @@ class Course {
         depth_(sim_.nominal_model(), o.depth),
         views_(sim_.nominal_model(), o.depth.views),
         plain_(plain_options(o.depth.aligner)),
-        heightmap_(sim_.nominal_model(), heightmap_options(o)) {
+        heightmap_(sim_.nominal_model(), heightmap_options(o)),
+        odom_in_world_(sim_.walking().sole_pose(sim_.walking().stance_foot())) {   // FK odometry starts at the stance sole
     last_midpoint_ = midpoint();
     // The robot is calibrated (thesis ch. 2; robot/calibration in the running system): FK of the
     // camera uses the true joint offsets. The FK odometry stays the sim's (nominal model).
@@ -65,6 +67,7 @@ class Course {
       result_.error = e.what();
     }
     result_.heightmap = heightmap_.filter().grid();
+    result_.heightmap_error = heightmap_error(result_.heightmap);
     result_.collisions = sim_.walking().counters().world_collisions;
     result_.falls = sim_.walking().counters().falls;
     return std::move(result_);
@@ -92,6 +95,45 @@ class Course {
     h.filter.resolution = o.heightmap_resolution;
     h.views = o.depth.views;
     return h;
+  }
+
+  HeightmapError heightmap_error(const grid::HeightGrid& g) {
+    const auto& world = sim_.walking().world();
+    const auto truth = [&](double x, double y) {
+      const Eigen::Vector3d p = odom_in_world_ * Eigen::Vector3d(x, y, 0);
+      return std::max(0.0, world.top_height(p.x(), p.y()).value_or(0.0)) - odom_in_world_.translation().z();
+    };
+    std::vector<double> all, floor;
+    std::map<int, std::vector<double>> along;   // verbose: floor errors per 0.25 m of x
+    for (int iy = 0; iy < g.height; ++iy)
+      for (int ix = 0; ix < g.width; ++ix) {
+        const float h = g.heights[g.index(ix, iy)];
+        if (std::isnan(h)) continue;
+        const double x = g.center_x(ix), y = g.center_y(iy), t = truth(x, y), e = 1e3 * (h - t);
+        all.push_back(std::abs(e));
+        bool flat = true;
+        for (auto [dx, dy] : {std::pair{0.02, 0.0}, {-0.02, 0.0}, {0.0, 0.02}, {0.0, -0.02}}) flat = flat && std::abs(truth(x + dx, y + dy) - t) < 1e-3;
+        if (flat) floor.push_back(e);
+        if (flat && verbose_) along[static_cast<int>(std::floor(x * 4))].push_back(e);
+      }
+    for (auto& [bin, errors] : along) std::fprintf(stderr, "floor x %.2f: median %.1f mm (%zu cells)\n", 0.25 * bin, quantile(errors, 0.5), errors.size());
+    HeightmapError r;
+    r.cells = all.size();
+    r.floor_cells = floor.size();
+    if (all.empty()) return r;
+    r.median_abs_mm = quantile(all, 0.5);
+    r.p95_abs_mm = quantile(all, 0.95);
+    if (floor.empty()) return r;
+    r.floor_median_mm = quantile(floor, 0.5);
+    for (auto& e : floor) e = std::abs(e);
+    r.floor_median_abs_mm = quantile(floor, 0.5);
+    r.floor_p95_abs_mm = quantile(floor, 0.95);
+    return r;
+  }
+  static double quantile(std::vector<double> v, double q) {
+    const auto k = v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+    std::nth_element(v.begin(), k, v.end());
+    return *k;
   }
 
   Eigen::Vector2d midpoint() {
@@ -153,6 +195,9 @@ class Course {
     s.truth = first_->truth.inverse() * truth;
     s.odometry = first_->odometry.inverse() * step.odometry;
     s.estimate = first_->estimate.inverse() * step.estimate;
+    const double true_sole_z = sim_.walking().sole_pose(sim_.walking().stance_foot()).translation().z() - odom_in_world_.translation().z();
+    s.sole_z_error = step.stance_sole.translation().z() - true_sole_z;
+    s.odometry_sole_z_error = c.stance_sole_in_odom.translation().z() - true_sole_z;
     s.aligned = step.aligned;
     s.fallback = step.fallback;
     s.alignment_s = step.prepare_seconds + step.alignment.seconds;
@@ -261,6 +306,7 @@ class Course {
   depth_odometry::ViewCollector views_;
   depth_odometry::Aligner plain_;
   heightmap::HeightmapBuilder heightmap_;
+  geometry::Pose3 odom_in_world_;
   std::optional<depth_odometry::PreparedCloud> previous_raw_;
   std::optional<First> first_;
   ClutterDriftResult result_;

@@ -33,6 +33,7 @@ struct Stop {
   int64_t stamp_ns = 0;
   double walked = 0;                       // true distance walked up to this stop (m, sole midpoint)
   geometry::Pose3 truth, odometry, estimate;   // relative to the first stop
+  double sole_z_error = 0, odometry_sole_z_error = 0;   // m: the stance sole's height in the odom frame, estimate / FK odometry - truth
   bool aligned = false;
   std::string fallback;
   double alignment_s = 0;                  // ground removal + thinning + GICP
@@ -41,9 +42,18 @@ struct Stop {
   size_t points = 0, aligned_points = 0;
 };
 
+/// The final heightmap against the world's true top surfaces, over its known cells (mm). Floor
+/// cells are those whose true surface is flat 2 cm around: the xy drift moves edges, not floors.
+struct HeightmapError {
+  size_t cells = 0, floor_cells = 0;
+  double median_abs_mm = 0, p95_abs_mm = 0;
+  double floor_median_mm = 0, floor_median_abs_mm = 0, floor_p95_abs_mm = 0;   // signed median: high (+) or low (-)
+};
+
 struct ClutterDriftResult {
   std::vector<Stop> stops;
   grid::HeightGrid heightmap;
+  HeightmapError heightmap_error;
   uint32_t collisions = 0, falls = 0;
   std::string error;                       // the course could not be completed (and why)
   double walked() const { return stops.empty() ? 0 : stops.back().walked; }

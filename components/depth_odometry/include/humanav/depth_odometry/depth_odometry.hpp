@@ -46,6 +46,20 @@ struct DepthOdometryOptions {
   // only 5-9 % of a low one within 2 cm and GICP is refused. true: when none of the model's
   // clouds was taken at this cloud's head pitch, the newest earlier one that was joins the target.
   bool match_view_pitch = true;
+  // FK odometry's height drifts by up to 1 cm per stop on flat floor (3.3 cm over 0.6 m on the
+  // clutter course), and with the ground removed GICP sees the height only on the tops of
+  // obstacles. true: when odometry moved the floor under the robot by at most max_floor_change
+  // since the previous stop, the robot is on the same surface and the correction's z puts it
+  // exactly there; a larger change (a step onto or down) is a new surface, left to GICP and
+  // odometry, and held at the height the previous cloud saw it at where the robot now stands
+  // (points within surface_radius of the stance sole and max_surface_offset of its height). A
+  // level change below max_floor_change is taken for drift.
+  bool hold_floor_height = true;
+  double max_floor_change = 0.015;             // m per stop
+  double surface_radius = 0.06;                // m
+  double max_surface_offset = 0.03;            // m: GICP's and odometry's height error at a step
+  size_t min_surface_points = 8;
+  double max_floor_below_sole = 0.01;          // m: a plane farther from the stance sole is not its floor (no levelling either)
 };
 
 /// Why the options are unusable (empty when fine).
@@ -66,6 +80,7 @@ struct OdometryStep {
   size_t model_clouds = 0, model_points = 0;     // the target: clouds of the local model, their points
   double prepare_seconds = 0;                    // ground removal and thinning
   double levelled = 0;                           // rad the floor was tilted in the corrected frame
+  double floor_held = 0;                         // m the correction's z moved to keep the robot on the previous floor
 };
 
 struct DepthCloudOutcome {
@@ -97,6 +112,14 @@ class DepthOdometry {
   /// The correction `k` rotated about the stance sole so that the floor is level; `tilt` gets the angle removed.
   geometry::Pose3 levelled(const geometry::Pose3& k, const Eigen::Vector3d& floor_normal_in_odom, const CombinedCloud& cloud,
                            double& tilt) const;
+  /// Shifts the correction's z so that the floor under the stance sole keeps the previous stop's
+  /// height when odometry (`guess`) says the robot is still on that surface.
+  void hold_floor(double below_sole, const CombinedCloud& cloud, const geometry::Pose3& guess, OdometryStep& s);
+  /// How far the removed ground plane lies below the stance sole; nullopt when it is not the floor
+  /// the robot stands on (none found, or farther than max_floor_below_sole).
+  std::optional<double> floor_below_sole(const PreparedCloud& prepared, const CombinedCloud& cloud) const;
+  /// The median height of the previous cloud's points around `xy` within max_surface_offset of `near_z`.
+  std::optional<double> surface_seen_at(const Eigen::Vector2d& xy, double near_z) const;
   void add_to_model(PreparedCloud&& cloud, double head_pitch);
   /// The target for a cloud at `head_pitch`: the model, and the newest earlier cloud at that pitch.
   PreparedCloud& target_for(double head_pitch, size_t& clouds);
@@ -112,6 +135,7 @@ class DepthOdometry {
   bool target_with_other_ = false;
   bool previous_seen_ = false;
   geometry::Pose3 correction_ = geometry::Pose3::Identity();
+  std::optional<double> floor_height_;            // of the floor under the last stop's stance sole, corrected frame
 };
 
 }  // namespace humanav::depth_odometry

@@ -56,6 +56,10 @@ class SceneGeometry {
     return surface_height(x, y, below_z, time_);
   }
 
+  /// Top of the highest solid of any object above (x, y) at the last update(), walkable or not
+  /// (what a perfect heightmap holds, thesis 5.2); nullopt where there is none.
+  std::optional<double> top_height(double x, double y) const;
+
   const std::vector<WorldBody>& bodies() const { return bodies_; }
   const Scene& scene() const { return scene_; }
 
