@@ -44,6 +44,8 @@ dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
   o.level_with_floor = p.get("level_with_floor", o.level_with_floor, "rotate the estimate so that the floor found is level");
   o.match_view_pitch = p.get("match_view_pitch", o.match_view_pitch,
                              "a raised cloud's target also holds the newest earlier cloud at its head pitch");
+  o.tilt_from_floor = p.get("tilt_from_floor", o.tilt_from_floor,
+                            "where the robot's floor is found, level the guess and let GICP solve x, y, z and yaw only");
   o.hold_floor_height = p.get("hold_floor_height", o.hold_floor_height,
                               "keep the robot on the previous stop's floor when the floor under it changed by at most max_floor_change");
   o.max_floor_change = p.get_in_range("max_floor_change", o.max_floor_change, 0.0, 0.05,

@@ -173,6 +173,8 @@ Aligner::Aligner(const AlignerOptions& options) : options_(options), impl_(std::
   g.estimate_tilt(options_.estimate_tilt);
 }
 
+void Aligner::set_estimate_tilt(bool on) { impl_->gicp.estimate_tilt(on); }
+
 Aligner::~Aligner() = default;
 Aligner::Aligner(Aligner&&) noexcept = default;
 Aligner& Aligner::operator=(Aligner&&) noexcept = default;

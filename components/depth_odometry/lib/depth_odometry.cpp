@@ -142,7 +142,8 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   const auto below_sole = floor_below_sole(prepared, cloud);
   const bool level = options_.level_with_floor && below_sole;
   // (5.1) x_t = x_{t-1} (+) odometry delta, i.e. K_{t-1}; levelled first when GICP keeps the tilt.
-  const bool level_first = level && !options_.aligner.estimate_tilt;
+  const bool level_first = level && (options_.tilt_from_floor || !options_.aligner.estimate_tilt);
+  aligner_.set_estimate_tilt(options_.aligner.estimate_tilt && !level_first);
   const geometry::Pose3 guess = level_first ? levelled(correction_, prepared.ground_normal, cloud, s.levelled) : correction_;
   if (model_.empty()) {
     s.first = !previous_seen_;   // the first cloud anchors the corrected frame at the odom frame: x_0 = x_hat_0

@@ -228,10 +228,13 @@ int main(int argc, char** argv) {
   app.add_flag("--planar", planar, "GICP solves x, y, z, yaw only, the floor levels the guess first (AlignerOptions::estimate_tilt off)");
   bool no_level = false;
   app.add_flag("--no-level", no_level, "do not level the estimate with the floor");
+  bool tilt_from_floor = false;
+  app.add_flag("--tilt-from-floor", tilt_from_floor, "where the robot's floor is found GICP keeps its tilt (DepthOdometryOptions::tilt_from_floor)");
   bool no_hold_floor = false;
   app.add_flag("--no-hold-floor", no_hold_floor, "leave the height to GICP and odometry (DepthOdometryOptions::hold_floor_height off)");
   CLI11_PARSE(app, argc, argv);
   options.depth.hold_floor_height = !no_hold_floor;
+  options.depth.tilt_from_floor = tilt_from_floor;
   options.plain_gicp = !no_plain;
   options.depth.level_with_floor = !no_level;
   if (planar) options.depth.aligner.estimate_tilt = false;

@@ -102,6 +102,8 @@ class Aligner {
                   const Eigen::Vector3d& centre = Eigen::Vector3d::Zero());
 
   const AlignerOptions& options() const { return options_; }
+  /// Overrides options().estimate_tilt for the next alignments.
+  void set_estimate_tilt(bool on);
 
  private:
   void measure_overlap(const pcl::PointCloud<pcl::PointXYZ>& aligned, Alignment& a) const;

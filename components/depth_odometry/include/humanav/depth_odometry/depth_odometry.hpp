@@ -35,6 +35,13 @@ struct DepthOdometryOptions {
   double max_jump_translation = 0.06;          // m: a correction beyond this is a GICP failure
   double max_jump_rotation = 4.0 * M_PI / 180; // rad
   bool level_with_floor = true;
+  // true: with the robot's floor found, roll and pitch are the floor's - the guess is levelled
+  // first and GICP solves x, y, z and yaw (AlignerOptions::estimate_tilt off there); on a narrow
+  // tread without it GICP estimates the tilt too. Few points remain after ground removal, and the
+  // 6-DoF step tilts them by up to 4.8 deg on the course's first metre. Measured on the clutter
+  // course (docs/depth_odometry.md): better on the flat first metre, worse over the course (the
+  // 6-DoF step's early yaw errors happen to offset the steps'): off.
+  bool tilt_from_floor = false;
   double max_level_angle = 3.0 * M_PI / 180;  // a floor tilted more than this is not levelled (not the floor)
   // Clouds in the target model (the newest first). 1: the previous cloud alone (thesis 5.1).
   // More: each cloud is aligned to the views of the last stops in the corrected frame, so
