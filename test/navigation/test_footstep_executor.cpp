@@ -477,6 +477,24 @@ TEST(FootstepExecutor, AMidPlanPlanarStepFarBeyondTheLimitsIsClampedNotReplanned
   EXPECT_EQ(h.executor.status().replans, 0u);
 }
 
+TEST(FootstepExecutor, PlansWhoseFirstStepTheFeetCannotMakeFailTheGoalInsteadOfLooping) {
+  // A planner that shifted its start (the map refused the stance) answers every request with the
+  // same plan, its first step 9.1 cm from the measured stance: no endless replanning.
+  nav::FootstepExecutorOptions o;
+  o.max_plan_failures = 3;
+  Harness h(o);
+  h.handle(h.executor.on_goal(goal_at(0.4)));
+  h.run(6.0);
+  for (size_t i = 0; i < 3; ++i) {
+    ASSERT_EQ(h.requests.size(), i + 1);
+    h.handle(h.executor.on_plan(h.requests.back().id, straight_plan(6, 0.091)));
+  }
+  EXPECT_TRUE(h.commands.empty());
+  EXPECT_EQ(h.executor.status().state, nav::NavState::failed);
+  EXPECT_NE(h.executor.status().reason.find("no usable footstep plan"), std::string::npos) << h.executor.status().reason;
+  EXPECT_NE(h.executor.status().reason.find("(3 plans)"), std::string::npos) << h.executor.status().reason;
+}
+
 TEST(FootstepExecutor, OptionsAreValidated) {
   nav::FootstepExecutorOptions o;
   EXPECT_EQ(nav::validate(o), "");

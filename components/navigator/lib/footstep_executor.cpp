@@ -98,7 +98,7 @@ ExecutorOutput FootstepExecutor::on_goal(const GoalSpec& goal, const std::string
   have_plan_ = false;
   plan_.clear();
   next_ = 0;
-  plan_failures_ = 0;
+  plan_failures_ = unusable_plans_ = 0;
   invalidated_.clear();
   if (!invalid.empty()) return fail("goal refused: " + invalid);
   if (phase_ == Phase::walking) {   // the running chunk finishes first; then the new goal is planned
@@ -362,6 +362,9 @@ ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out) {
                               "'s limits (" + *bad + "): the planned relative step instead");
         } else if (!small && (s.action != StepAction::planar || next_ == 0)) {
           invalidated_ = "the corrected " + std::string(step_action_name(s.action)) + " is outside the controller's limits: " + *bad;
+          // The same feet get the same plan again (a start the planner had to shift): no loop.
+          if (next_ == 0 && ++unusable_plans_ >= options_.max_plan_failures)
+            return fail("no usable footstep plan: " + invalidated_ + " (" + std::to_string(unusable_plans_) + " plans)", std::move(out));
           return decide(std::move(out));
         } else {
           f.displacement = outward(s.foot, inside);   // the mirror is its own inverse
@@ -370,6 +373,7 @@ ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out) {
     }
     cmd.steps.push_back(f);
   }
+  unusable_plans_ = 0;
   chunk_id_ = cmd.id = ++command_id_;
   chunk_steps_ = cmd.steps.size();
   next_ = end;

@@ -190,6 +190,7 @@ class FootstepExecutor {
   uint32_t request_id_ = 0, pending_request_ = 0, command_id_ = 0, chunk_id_ = 0;
   size_t chunk_steps_ = 0;
   int plan_failures_ = 0;
+  int unusable_plans_ = 0;   // consecutive fresh plans whose first step the feet cannot make
   bool squaring_ = false;
 };
 
