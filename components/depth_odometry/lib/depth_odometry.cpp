@@ -59,8 +59,6 @@ std::optional<double> DepthOdometry::floor_below_sole(const PreparedCloud& prepa
   const Eigen::Vector3d sole = cloud.stance_sole_in_odom.translation();
   const Eigen::Vector4d& plane = prepared.ground_plane;
   if (!prepared.ground_found || std::abs(plane.z()) < 0.5) return std::nullopt;
-  const double tilt = std::acos(std::clamp((correction_.linear() * prepared.ground_normal).z(), -1.0, 1.0));
-  if (tilt > options_.max_level_angle) return std::nullopt;   // too steep to be the floor
   const double below = sole.z() + (plane.x() * sole.x() + plane.y() * sole.y() + plane.w()) / plane.z();
   if (std::abs(below) > options_.max_floor_below_sole) return std::nullopt;
   return below;

@@ -123,7 +123,7 @@ class DepthOdometry {
   /// height when odometry (`guess`) says the robot is still on that surface.
   void hold_floor(double below_sole, const CombinedCloud& cloud, const geometry::Pose3& guess, OdometryStep& s);
   /// How far the removed ground plane lies below the stance sole; nullopt when it is not the floor
-  /// the robot stands on (none found, tilted beyond max_level_angle, or farther than max_floor_below_sole).
+  /// the robot stands on (none found, or farther than max_floor_below_sole).
   std::optional<double> floor_below_sole(const PreparedCloud& prepared, const CombinedCloud& cloud) const;
   /// The median height of the previous cloud's points around `xy` within max_surface_offset of `near_z`.
   std::optional<double> surface_seen_at(const Eigen::Vector2d& xy, double near_z) const;
