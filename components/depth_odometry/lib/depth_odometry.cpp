@@ -42,12 +42,13 @@ std::string DepthOdometry::jump_too_large(const geometry::Pose3& guess, const ge
 /// Rotates the correction about the stance sole so that the floor's normal points up.
 geometry::Pose3 DepthOdometry::levelled(const geometry::Pose3& k, const Eigen::Vector3d& floor_normal_in_odom,
                                         const CombinedCloud& cloud, double& tilt) const {
+  // Whether the plane is the floor is judged in odometry's frame, which the IMU keeps level to a
+  // few tenths of a degree; the rotation then removes whatever tilt the correction added (GICP's
+  // 6-DoF step on a few hundred points tilts by up to the jump bound, 4 deg, beyond this limit).
+  tilt = 0;
+  if (std::acos(std::clamp(floor_normal_in_odom.z(), -1.0, 1.0)) > options_.max_level_angle) return k;
   const Eigen::Vector3d n = k.linear() * floor_normal_in_odom;
   tilt = std::acos(std::clamp(n.z(), -1.0, 1.0));
-  if (tilt > options_.max_level_angle) {
-    tilt = 0;
-    return k;
-  }
   const Eigen::Vector3d pivot = k * cloud.stance_sole_in_odom.translation();
   geometry::Pose3 level = geometry::Pose3::Identity();
   level.linear() = Eigen::Quaterniond::FromTwoVectors(n, Eigen::Vector3d::UnitZ()).toRotationMatrix();
