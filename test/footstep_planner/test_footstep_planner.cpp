@@ -512,8 +512,8 @@ void set_box(TerrainMap& m, double x0, double y0, double x1, double y1, float z)
 // The clutter course's bar as the cameras mapped it (clutter_course, seed 1): 6 cm high but 8 cm
 // wide (two views 4 cm apart), noisy ground, and its far end not yet seen (unknown: free). A
 // step-over clears ~5 cm: the walk-and-jump heuristic must not jump it (it did, and ARA* filled
-// the 2 m in front of it until the 5 s limit), while a 4 cm bar stays one jump. (The body-aware
-// variant keeps its own graph: combined with this one it closed the 0.30 m passage.)
+// the 2 m in front of it until the 5 s limit), while a 4 cm bar stays one jump. With the body core
+// (the node's body_aware_heuristic) h is at least the walk-and-jump value.
 TEST(Heuristic, WalkAndJumpDijkstraJumpsOnlyBarsAStepOverClears) {
   const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
   const auto& params = planner.heuristic_params();
@@ -535,6 +535,9 @@ TEST(Heuristic, WalkAndJumpDijkstraJumpsOnlyBarsAStepOverClears) {
   EXPECT_GT(h_wide.distance(start.x, start.y), round - 0.15);
   EXPECT_LT(h_narrow.distance(start.x, start.y), straight + params.level_change_cost + 0.1);
   EXPECT_GT(h_narrow.distance(start.x, start.y), straight + params.level_change_cost - 0.1);
+  const DijkstraHeuristic body(wide, goal.x, goal.y, tol, params, 0.02, &planner.body_core());
+  for (double x : {0.3, 0.6, 0.85})
+    for (double theta : {0.0, M_PI / 2, 2.5}) EXPECT_GE(body.distance(x, 0.6, theta), h_wide.distance(x, 0.6) - 1e-6);
 }
 
 // A bar across a lane 0.30 m wide between tall blocks: a step-over faces along its move and

@@ -674,11 +674,8 @@ double DijkstraHeuristic::distance(double x, double y, double theta) const {
   const int bin = std::clamp(static_cast<int>(std::floor((wrapped + M_PI) / (2 * M_PI) * bins_)), 0, bins_ - 1);
   const size_t i = static_cast<size_t>(cy) * nx_ + cx;
   for (int k = first_interval_[i]; k < first_interval_[i + 1]; ++k)
-    // Not combined with the walk-and-jump cost: that graph has no walk cell in the clutter course's
-    // 0.30 m passage (its foot-level gap is narrower than a 14 cm flat square), so the maximum
-    // sent the sideways way through it to the cost of a detour, and the scenario's replans timed
-    // out at 5 s (reached with 0 collisions on seeds 1 and 2 without it).
-    if (intervals_[k].bins >> bin & 1) return std::max(0.0, intervals_[k].cost - 0.71 * cell_);
+    if (intervals_[k].bins >> bin & 1)   // both are lower bounds (the 2D one over walk regions and jumps)
+      return std::max(0.0, std::max(intervals_[k].cost, cost_[i]) - 0.71 * cell_);
   return std::numeric_limits<double>::infinity();   // the body does not fit: a dead end
 }
 

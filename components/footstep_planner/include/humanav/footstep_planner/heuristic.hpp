@@ -92,7 +92,7 @@ struct BodyCore {
 /// closer than the robot's width are not a corridor, a place where no special action can start or
 /// land is no crossing, and no cost travels across a region the robot does not fit through. Not a
 /// strict lower bound (a gap the robot walks through may hold no walk cell); the body-aware search
-/// below uses the plain edges alone (with the walk-and-jump value as a floor it closed the 0.30 m passage).
+/// below uses the plain edges, and its value is at least the walk-and-jump one.
 /// With a BodyCore, also over (cell, heading bin): a heading is passable at a cell unless the
 /// core, placed anywhere in the cell at any heading of the bin, meets terrain that makes the state
 /// a dead end; turning within a cell is free (the heuristic does not charge for turns), so the
