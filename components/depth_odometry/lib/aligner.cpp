@@ -190,10 +190,7 @@ PreparedCloud Aligner::prepare(const Cloud& cloud, double floor_height) const {
     const auto plane = pointcloud::find_ground_plane(cloud, ground);
     p.ground_found = plane.found;
     p.ground_points = plane.inliers.size();
-    if (plane.found) {
-      p.ground_plane = plane.coefficients.cast<double>();
-      p.ground_normal = p.ground_plane.head<3>().normalized();
-    }
+    if (plane.found) p.ground_plane = plane.coefficients.cast<double>();
     const auto keep = pointcloud::non_ground_indices(cloud.size(), plane);
     rest->reserve(keep.size());
     for (int i : keep) rest->push_back(cloud[static_cast<size_t>(i)]);
@@ -291,7 +288,6 @@ PreparedCloud Aligner::transformed(const PreparedCloud& cloud, const geometry::P
   PreparedCloud out = cloud;
   out.points.reset(new Cloud);
   pcl::transformPointCloud(*cloud.points, *out.points, Eigen::Affine3f(pose.matrix().cast<float>()));
-  out.ground_normal = pose.linear() * cloud.ground_normal;
   out.ground_plane.head<3>() = pose.linear() * cloud.ground_plane.head<3>();
   out.ground_plane[3] = cloud.ground_plane[3] - out.ground_plane.head<3>().dot(pose.translation());
   if (cloud.covariances) {

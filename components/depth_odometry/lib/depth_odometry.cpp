@@ -71,19 +71,15 @@ void DepthOdometry::hold_floor(double below_sole, const CombinedCloud& cloud, co
   const double height = (correction_ * sole).z() - below_sole;
   // Whether this is the same surface is odometry's call (the guess): GICP's z is the uncertain one.
   const double moved = (guess * sole).z() - below_sole - (floor_height_ ? *floor_height_ : 0.0);
-  if (floor_height_ && std::abs(moved) <= options_.max_floor_change) {
-    s.floor_held = *floor_height_ - height;
-    correction_.translation().z() += s.floor_held;
-    return;
-  }
-  // A new surface (a step onto or down): the previous cloud saw it where the robot now stands.
-  if (const auto seen = surface_seen_at((correction_ * sole).head<2>(), height)) {
-    s.floor_held = *seen - height;
-    correction_.translation().z() += s.floor_held;
-    floor_height_ = *seen;
-    return;
-  }
-  floor_height_ = height;   // the first stop, or a surface not seen before
+  // The same surface keeps its height; a new one (a step onto or down) takes the height the
+  // previous cloud saw it at where the robot now stands, or, unseen, the estimate's.
+  const std::optional<double> held = floor_height_ && std::abs(moved) <= options_.max_floor_change
+                                         ? floor_height_
+                                         : surface_seen_at((correction_ * sole).head<2>(), height);
+  floor_height_ = held.value_or(height);
+  if (!held) return;
+  s.floor_held = *held - height;
+  correction_.translation().z() += s.floor_held;
 }
 
 std::optional<double> DepthOdometry::surface_seen_at(const Eigen::Vector2d& xy, double near_z) const {
@@ -145,7 +141,7 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   // (5.1) x_t = x_{t-1} (+) odometry delta, i.e. K_{t-1}; levelled first when GICP keeps the tilt.
   const bool level_first = level && (options_.tilt_from_floor || !options_.aligner.estimate_tilt);
   aligner_.set_estimate_tilt(options_.aligner.estimate_tilt && !level_first);
-  const geometry::Pose3 guess = level_first ? levelled(correction_, prepared.ground_normal, cloud, s.levelled) : correction_;
+  const geometry::Pose3 guess = level_first ? levelled(correction_, prepared.ground_normal(), cloud, s.levelled) : correction_;
   if (model_.empty()) {
     s.first = !previous_seen_;   // the first cloud anchors the corrected frame at the odom frame: x_0 = x_hat_0
     if (previous_seen_)
@@ -161,7 +157,7 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   }
   previous_seen_ = true;
   correction_ = s.aligned ? s.alignment.transform : guess;
-  if (level && !level_first) correction_ = levelled(correction_, prepared.ground_normal, cloud, s.levelled);
+  if (level && !level_first) correction_ = levelled(correction_, prepared.ground_normal(), cloud, s.levelled);
   if (options_.hold_floor_height && below_sole) hold_floor(*below_sole, cloud, guess, s);
   s.correction = correction_;
   s.estimate = correction_ * cloud.torso_in_odom;

@@ -63,8 +63,8 @@ struct PreparedCloud {
   pcl::PointCloud<pcl::PointXYZ>::Ptr points;
   size_t input_points = 0, ground_points = 0;
   bool ground_found = false;
-  Eigen::Vector3d ground_normal = Eigen::Vector3d::UnitZ();   // of the removed floor (when found)
-  Eigen::Vector4d ground_plane = Eigen::Vector4d::Zero();     // n . p + d = 0 (when found)
+  Eigen::Vector4d ground_plane = Eigen::Vector4d::Zero();     // of the removed floor, n . p + d = 0 (when found)
+  Eigen::Vector3d ground_normal() const { return ground_plane.head<3>().normalized(); }   // (when found)
   std::shared_ptr<void> covariances;         // set once the cloud has been a GICP source
 };
 
