@@ -41,6 +41,13 @@ struct Fixture : ::testing::Test {
 
 Pose3 standing(double x, double y, double yaw) { return pose_from_xyz_rpy(x, y, 0.31, 0, 0, yaw); }
 
+/// Tall walls only, ahead and to the left (a passage): nothing horizontal once the floor is removed.
+test::SyntheticWorld walls_without_tops() {
+  test::SyntheticWorld w;
+  w.boxes = {{{0.9, -1.0, 0}, {1.0, 1.0, 1.0}}, {{0.3, 0.45, 0}, {0.9, 0.55, 1.0}}};
+  return w;
+}
+
 TEST_F(Fixture, OneCombinedCloudPerStopOnceBothViewsArrived) {
   dodo::DepthOdometry d(model);
   std::vector<std::string> notes;
@@ -116,8 +123,7 @@ TEST_F(Fixture, ABarAloneLeavesSlidingAlongItToOdometry) {
 TEST_F(Fixture, WallsWithoutTopsLeaveTheHeightToOdometry) {
   // Tall walls only (a passage): with the floor removed nothing horizontal is left, so GICP
   // cannot measure z; the remapping keeps odometry's height while walls fix x, y and yaw.
-  test::SyntheticWorld walls;
-  walls.boxes = {{{0.9, -1.0, 0}, {1.0, 1.0, 1.0}}, {{0.3, 0.45, 0}, {0.9, 0.55, 1.0}}};
+  const test::SyntheticWorld walls = walls_without_tops();
   dodo::DepthOdometry d(model);
   ASSERT_EQ(stop(d, kSecond, walls, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
   const Pose3 truth = standing(0.15, 0.0, 0), odom = standing(0.17, 0.015, 0);
@@ -133,8 +139,7 @@ TEST_F(Fixture, WallsWithoutTopsLeaveTheHeightToOdometry) {
 TEST_F(Fixture, OdometrysHeightErrorOnTheSameFloorIsRemoved) {
   // FK odometry's height drifts on flat floor; nothing but the floor shows it (walls without
   // tops: GICP keeps odometry's z). The floor under the robot keeps the previous stop's height.
-  test::SyntheticWorld walls;
-  walls.boxes = {{{0.9, -1.0, 0}, {1.0, 1.0, 1.0}}, {{0.3, 0.45, 0}, {0.9, 0.55, 1.0}}};
+  const test::SyntheticWorld walls = walls_without_tops();
   for (bool hold : {true, false}) {
     dodo::DepthOdometryOptions o;
     o.hold_floor_height = hold;
