@@ -98,23 +98,29 @@ class Course {
   }
 
   HeightmapError heightmap_error(const grid::HeightGrid& g) {
+    // The true top surface per cell, rasterised once with a 2 cm margin for the flatness test.
     const auto& world = sim_.walking().world();
-    const auto truth = [&](double x, double y) {
-      const Eigen::Vector3d p = odom_in_world_ * Eigen::Vector3d(x, y, 0);
-      return std::max(0.0, world.top_height(p.x(), p.y()).value_or(0.0)) - odom_in_world_.translation().z();
-    };
+    const int k = std::max(1, static_cast<int>(std::lround(0.02 / g.resolution))), wide = g.width + 2 * k;
+    std::vector<double> truth(static_cast<size_t>(wide) * static_cast<size_t>(g.height + 2 * k));
+    for (int iy = -k; iy < g.height + k; ++iy)
+      for (int ix = -k; ix < g.width + k; ++ix) {
+        const Eigen::Vector3d p = odom_in_world_ * Eigen::Vector3d(g.center_x(ix), g.center_y(iy), 0);
+        truth[static_cast<size_t>(iy + k) * wide + (ix + k)] =
+            std::max(0.0, world.top_height(p.x(), p.y()).value_or(0.0)) - odom_in_world_.translation().z();
+      }
+    const auto true_at = [&](int ix, int iy) { return truth[static_cast<size_t>(iy + k) * wide + (ix + k)]; };
     std::vector<double> all, floor;
     std::map<int, std::vector<double>> along;   // verbose: floor errors per 0.25 m of x
     for (int iy = 0; iy < g.height; ++iy)
       for (int ix = 0; ix < g.width; ++ix) {
         const float h = g.heights[g.index(ix, iy)];
         if (std::isnan(h)) continue;
-        const double x = g.center_x(ix), y = g.center_y(iy), t = truth(x, y), e = 1e3 * (h - t);
+        const double t = true_at(ix, iy), e = 1e3 * (h - t);
         all.push_back(std::abs(e));
         bool flat = true;
-        for (auto [dx, dy] : {std::pair{0.02, 0.0}, {-0.02, 0.0}, {0.0, 0.02}, {0.0, -0.02}}) flat = flat && std::abs(truth(x + dx, y + dy) - t) < 1e-3;
+        for (auto [dx, dy] : {std::pair{k, 0}, {-k, 0}, {0, k}, {0, -k}}) flat = flat && std::abs(true_at(ix + dx, iy + dy) - t) < 1e-3;
         if (flat) floor.push_back(e);
-        if (flat && verbose_) along[static_cast<int>(std::floor(x * 4))].push_back(e);
+        if (flat && verbose_) along[static_cast<int>(std::floor(g.center_x(ix) * 4))].push_back(e);
       }
     for (auto& [bin, errors] : along) std::fprintf(stderr, "floor x %.2f: median %.1f mm (%zu cells)\n", 0.25 * bin, quantile(errors, 0.5), errors.size());
     HeightmapError r;
