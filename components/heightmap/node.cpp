@@ -33,6 +33,10 @@ hm::HeightmapOptions read_options(humanav::runtime::Params& p) {
                                      "m of pose drift per metre walked: old cells' variance grows by it (0: off)");
   f.surface_gap = p.get_in_range("surface_gap", f.surface_gap, 0.0, 1.0,
                                  "m: a measurement this far from a cell's height is another surface; the higher is kept (0: off)");
+  f.free_space_band = p.get_in_range("free_space_band", f.free_space_band, 0.0, 1.0,
+                                     "m: a ray passing less than this (and more than free_space_margin) under a cell's surface clears it (0: off)");
+  f.free_space_margin = p.get_in_range("free_space_margin", f.free_space_margin, 0.001, 1.0,
+                                       "m: how far under a cell's surface a ray must pass to clear it");
   const auto limit = p.get("limit", std::vector<double>{f.limit[0], f.limit[1], f.limit[2], f.limit[3]},
                            "[xmin, ymin, xmax, ymax] m the map may grow to (0.75 MB per m^2 at 4 mm)");
   if (limit.size() != 4) throw humanav::runtime::ParamError("limit", "needs four numbers [xmin, ymin, xmax, ymax]");
@@ -87,8 +91,8 @@ struct HeightmapNode {
     for (const auto& u : builder.process()) {
       if (!u.note.empty()) component.log().warn("cloud at {:.3f} s: {}", 1e-9 * u.stamp_ns, u.note);
       const auto& i = u.insert;
-      component.log().info("integrated {} of {} points into {} cells ({} new, {} outside the limit) in {:.1f} ms",
-                           i.used, i.points, i.cells_updated, i.cells_new, i.outside_limit, 1e3 * i.seconds);
+      component.log().info("integrated {} of {} points into {} cells ({} new, {} outside the limit, {} cleared by free space) in {:.1f} ms",
+                           i.used, i.points, i.cells_updated, i.cells_new, i.outside_limit, i.cells_cleared, 1e3 * i.seconds);
       publish(u.stamp_ns);
     }
   }

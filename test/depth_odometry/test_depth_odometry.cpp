@@ -242,7 +242,9 @@ TEST_F(Fixture, CloudsWhileWalkingOrLookingAheadAreNotViews) {
   const int64_t ms = 1'000'000;
   for (int64_t t = 0; t <= 1000; t += 10) {   // walking: the torso moves 10 cm/s
     const Pose3 torso = standing(1e-4 * t, 0, 0);
-    if (t % 20 == 0) ASSERT_EQ(c.add_odometry(kSecond + t * ms, torso, torso), "");
+    if (t % 20 == 0) {
+      ASSERT_EQ(c.add_odometry(kSecond + t * ms, torso, torso), "");
+    }
     ASSERT_EQ(c.add_joints(kSecond + t * ms, feeder.joints(17 * M_PI / 180)), "");
   }
   auto moving = c.add_cloud(kSecond + 1000 * ms, "RgbdCamera_optical", test::depth_cloud(world, feeder.camera(standing(0.1, 0, 0), 0.3)));
@@ -250,7 +252,9 @@ TEST_F(Fixture, CloudsWhileWalkingOrLookingAheadAreNotViews) {
   EXPECT_NE(moving.not_used.find("moving"), std::string::npos) << moving.not_used;
   c.add_walk_status(kSecond + 1000 * ms, true);
   for (int64_t t = 1010; t <= 2500; t += 10) {   // standing, head straight ahead, but the status says walking until 2.0 s
-    if (t % 20 == 0) ASSERT_EQ(c.add_odometry(kSecond + t * ms, standing(0.1, 0, 0), standing(0.1, 0, 0)), "");
+    if (t % 20 == 0) {
+      ASSERT_EQ(c.add_odometry(kSecond + t * ms, standing(0.1, 0, 0), standing(0.1, 0, 0)), "");
+    }
     ASSERT_EQ(c.add_joints(kSecond + t * ms, feeder.joints(0)), "");
     if (t == 2000) c.add_walk_status(kSecond + t * ms, false);
   }

@@ -93,6 +93,46 @@ TEST(HeightFilter, AnOverhangSeenAboveTheFloorKeepsTheHigherSurface) {
   EXPECT_NEAR(*same.grid().height_at(0.005, 0.005), 0.11, 1e-6);
 }
 
+// A camera 0.36 m up looking 50 deg down at the floor 0.3 m ahead (the Nao's views, thesis 5.5).
+hm::Viewpoints camera_before(float x) { return {{Eigen::Vector3f(x - 0.30f, 0.005f, 0.36f), Eigen::Vector3f(x - 0.30f, 0.005f, 0.36f)}, 0}; }
+
+TEST(HeightFilter, ARayPassingUnderAStaleSurfaceClearsIt) {
+  // A bar's top (6 cm) placed a cell too far forward by one cloud; the next cloud sees the floor
+  // there and just beyond, and the ray to the point beyond passes 4 cm under the stale top.
+  const auto observe = [](const hm::HeightFilterOptions& o, bool with_viewpoints) {
+    hm::HeightFilter f(o);
+    f.insert(points({{0.105f, 0.005f, 0.06f}}), {1.0f});
+    const auto from = camera_before(0.125f);
+    const auto s = f.insert(points({{0.105f, 0.005f, 0.0f}, {0.125f, 0.005f, 0.0f}}), {0.45f, 0.45f}, 0,
+                            with_viewpoints ? &from : nullptr);
+    return std::pair{s, *f.grid().height_at(0.105, 0.005)};
+  };
+  hm::HeightFilterOptions o = small_map();
+  o.free_space_stride = 1;
+  const auto [cleared, floor] = observe(o, true);
+  EXPECT_EQ(cleared.cells_cleared, 1u);
+  EXPECT_NEAR(floor, 0.0, 1e-6);   // and measured again by the same cloud
+  // Without free space (off, or no viewpoints) the higher surface stays (surface_gap).
+  EXPECT_FLOAT_EQ(observe(o, false).second, 0.06f);
+  o.free_space_band = 0;
+  EXPECT_FLOAT_EQ(observe(o, true).second, 0.06f);
+}
+
+TEST(HeightFilter, RaysFarUnderAnOverhangOrEndingOnAFaceClearNothing) {
+  hm::HeightFilterOptions o = small_map();
+  o.free_space_stride = 1;
+  hm::HeightFilter f(o);
+  f.insert(points({{0.105f, 0.005f, 0.40f}, {0.305f, 0.005f, 0.06f}}), {1.0f, 1.0f});   // an overhang's top, a bar's top
+  // The floor under the overhang, 0.38 m under its top (beyond the band), and a point on the
+  // bar's front face that falls into the top's cell (the last centimetre of its ray is skipped).
+  const auto under = camera_before(0.125f), face = camera_before(0.305f);
+  const auto s1 = f.insert(points({{0.125f, 0.005f, 0.0f}}), {0.45f}, 0, &under);
+  const auto s2 = f.insert(points({{0.305f, 0.005f, 0.02f}}), {0.45f}, 0, &face);
+  EXPECT_EQ(s1.cells_cleared + s2.cells_cleared, 0u);
+  EXPECT_FLOAT_EQ(*f.grid().height_at(0.105, 0.005), 0.40f);
+  EXPECT_FLOAT_EQ(*f.grid().height_at(0.305, 0.005), 0.06f);
+}
+
 TEST(HeightFilter, TheHighestPointOfACellIsItsMeasurement) {
   hm::HeightFilter f(small_map());
   auto s = f.insert(points({{0.001f, 0.001f, 0.02f}, {0.009f, 0.009f, 0.07f}, {0.005f, 0.002f, 0.04f}}), {1, 1, 1});

@@ -197,6 +197,7 @@ CombinedCloud ViewCollector::combine(const View& older, const View& newer) const
   c.ranges = older.ranges;
   c.ranges.insert(c.ranges.end(), newer.ranges.begin(), newer.ranges.end());
   c.cameras_in_odom = {older.camera_in_odom, newer.camera_in_odom};
+  c.newer_first = older.points->size();
   c.view_stamps = {older.stamp_ns, newer.stamp_ns};
   c.head_pitch = newer.head_pitch;
   return c;

@@ -28,6 +28,10 @@ std::string validate(const HeightFilterOptions& o) {
   const double cells = (o.limit[2] - o.limit[0]) * (o.limit[3] - o.limit[1]) / (o.resolution * o.resolution);
   if (cells > 4e8) return "limit / resolution allow more than 4e8 cells (> 4.8 GB)";
   if (!(o.growth_step >= o.resolution)) return "growth_step must be at least the resolution";
+  if (!(o.free_space_band >= 0)) return "free_space_band must be >= 0 (0: off)";
+  if (!(o.free_space_margin > 0) || !(o.free_space_margin < o.free_space_band || o.free_space_band == 0))
+    return "free_space_margin must be positive and below free_space_band";
+  if (!(o.free_space_skip >= 0) || !(o.free_space_stride >= 1)) return "free_space_skip must be >= 0 and free_space_stride >= 1";
   return "";
 }
 
@@ -74,7 +78,40 @@ int HeightFilter::other_surface(double h, double var_h, double z, double var_z) 
   return z > h + gap ? 1 : z < h - gap ? -1 : 0;
 }
 
-InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& ranges, double walked) {
+// Walks every free_space_stride-th ray back from its point toward its camera, one cell per step,
+// while it is low enough to pass under a known surface, and clears the cells it passes under
+// (free_space_band, height_filter.hpp).
+void HeightFilter::clear_free_space(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<char>& usable,
+                                    const Viewpoints& from, InsertStats& s) {
+  const float step = static_cast<float>(options_.resolution), skip = static_cast<float>(options_.free_space_skip);
+  const float band = static_cast<float>(options_.free_space_band), margin = static_cast<float>(options_.free_space_margin);
+  for (size_t i = 0; i < points.size(); i += static_cast<size_t>(options_.free_space_stride)) {
+    if (!usable[i]) continue;
+    const Eigen::Vector3f p = points[i].getVector3fMap(), d = from.of(i) - p;
+    const float horizontal = d.head<2>().norm();
+    if (!(horizontal > skip)) continue;
+    const Eigen::Vector2f along = d.head<2>() / horizontal;
+    const float rise = d.z() / horizontal;
+    for (float t = skip; t < horizontal; t += step) {
+      const float z = p.z() + rise * t;
+      if (z + margin >= highest_) break;   // no known surface is that far above the ray
+      const int cx = grid_.column_of(p.x() + along.x() * t), cy = grid_.row_of(p.y() + along.y() * t);
+      if (cx < 0 || cy < 0 || cx >= grid_.width || cy >= grid_.height) break;
+      const size_t c = grid_.index(cx, cy);
+      if (!grid_.known(c)) continue;
+      const float below = grid_.heights[c] - z;
+      if (below < band && below > std::max(margin, 3 * std::sqrt(grid_.variances[c]))) {
+        grid_.heights[c] = kNone;
+        grid_.variances[c] = kNone;
+        --known_;
+        ++s.cells_cleared;
+      }
+    }
+  }
+}
+
+InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& ranges, double walked,
+                                 const Viewpoints* from) {
   InsertStats s;
   const double t0 = thread_seconds();
   s.points = points.size();
@@ -97,6 +134,7 @@ InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, c
     ymin = std::min<double>(ymin, p.y), ymax = std::max<double>(ymax, p.y);
   }
   if (xmin <= xmax) grow_to(xmin, ymin, xmax, ymax);
+  if (from && options_.free_space_band > 0) clear_free_space(points, usable, *from, s);
   // z_c: the highest point per cell (5.2), remembered with its range for sigma_z.
   touched_.clear();
   for (size_t i = 0; i < points.size(); ++i) {
@@ -119,6 +157,7 @@ InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, c
     if (!grid_.known(c)) {
       grid_.heights[c] = static_cast<float>(z);
       grid_.variances[c] = static_cast<float>(var_z);
+      highest_ = std::max(highest_, grid_.heights[c]);
       ++s.cells_new;
       ++known_;
       continue;
@@ -127,6 +166,7 @@ InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, c
     if (const int side = other_surface(h, var_c, z, var_z); side > 0) {
       grid_.heights[c] = static_cast<float>(z);
       grid_.variances[c] = static_cast<float>(var_z);
+      highest_ = std::max(highest_, grid_.heights[c]);
       ++s.cells_raised;
       continue;
     } else if (side < 0) {

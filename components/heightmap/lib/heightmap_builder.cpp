@@ -47,7 +47,9 @@ MapUpdate HeightmapBuilder::insert(const depth_odometry::CombinedCloud& cloud, c
   const Eigen::Vector3d torso = (correction * cloud.torso_in_odom).translation();
   if (last_torso_) walked_ += (torso - *last_torso_).head<2>().norm();
   last_torso_ = torso;
-  u.insert = filter_.insert(placed, cloud.ranges, walked_);
+  const Viewpoints from{{(correction * cloud.cameras_in_odom[0]).cast<float>(), (correction * cloud.cameras_in_odom[1]).cast<float>()},
+                        cloud.newer_first};
+  u.insert = filter_.insert(placed, cloud.ranges, walked_, &from);
   return u;
 }
 

@@ -121,6 +121,8 @@ void print_table(const ClutterDriftResult& r, const Summary& s) {
   std::printf("%-34s %10.1f\n", "heightmap error mm (median |e|)", e.median_abs_mm);
   std::printf("%-34s %10.1f\n", "heightmap floor error mm (median)", e.floor_median_mm);
   std::printf("%-34s %10.1f\n", "heightmap floor error mm (p95 |e|)", e.floor_p95_abs_mm);
+  std::printf("%-34s %10.2f\n", "heightmap cells > 2 cm too high %", e.too_high_pct);
+  std::printf("%-34s %10.1f %10s\n", "bar width as mapped mm (median)", e.bar_width_mm, "40");
   std::printf("walked %.2f m in %zu stops; %d aligned, %d fell back to odometry; %u collisions, %u falls%s%s\n", r.walked(),
               r.stops.size(), s.aligned, s.fallbacks, r.collisions, r.falls, r.error.empty() ? "" : "; COURSE FAILED: ",
               r.error.c_str());
@@ -151,6 +153,9 @@ void write_json(const ClutterDriftResult& r, const Summary& s, const humanav::be
       << "  \"heightmap_floor_error_median_mm\": " << num(r.heightmap_error.floor_median_mm) << ",\n"
       << "  \"heightmap_floor_error_median_abs_mm\": " << num(r.heightmap_error.floor_median_abs_mm) << ",\n"
       << "  \"heightmap_floor_error_p95_abs_mm\": " << num(r.heightmap_error.floor_p95_abs_mm) << ",\n"
+      << "  \"heightmap_too_high_pct\": " << num(r.heightmap_error.too_high_pct) << ",\n"
+      << "  \"heightmap_bar_width_mm\": " << num(r.heightmap_error.bar_width_mm) << ",\n"
+      << "  \"free_space\": " << (o.free_space ? "true" : "false") << ",\n"
       << "  \"hold_floor_height\": " << (o.depth.hold_floor_height ? "true" : "false") << ",\n"
       << "  \"model_clouds\": " << o.depth.model_clouds << ",\n  \"estimate_tilt\": " << (o.depth.aligner.estimate_tilt ? "true" : "false") << ",\n"
       << "  \"aligned_stops\": " << s.aligned << ",\n  \"fallback_stops\": " << s.fallbacks << ",\n"
@@ -232,7 +237,10 @@ int main(int argc, char** argv) {
   app.add_flag("--tilt-from-floor", tilt_from_floor, "where the robot's floor is found GICP keeps its tilt (DepthOdometryOptions::tilt_from_floor)");
   bool no_hold_floor = false;
   app.add_flag("--no-hold-floor", no_hold_floor, "leave the height to GICP and odometry (DepthOdometryOptions::hold_floor_height off)");
+  bool no_free_space = false;
+  app.add_flag("--no-free-space", no_free_space, "the heightmap keeps cells that rays pass under (HeightFilterOptions::free_space_band 0)");
   CLI11_PARSE(app, argc, argv);
+  options.free_space = !no_free_space;
   options.depth.hold_floor_height = !no_hold_floor;
   options.depth.tilt_from_floor = tilt_from_floor;
   options.plain_gicp = !no_plain;

@@ -21,6 +21,7 @@ using sim::Foot;
 using sim::FootstepAction;
 
 constexpr double kCentreY = 1.0;           // the course's centre line (clutter_course.yaml)
+constexpr double kBarNear = 1.18, kBarFar = 1.22;   // the bar's faces (clutter_course.yaml)
 constexpr double kHalfStance = 0.0475;     // feet 9.5 cm apart (nao.md)
 constexpr double kMaxStep = 0.075;         // planar step length (nao.md: 8 cm; margin for the slip's turn)
 constexpr double kSlipBack = 0.012;        // a landing foot slides back ~1.5 cm (docs/walking.md): aim beyond
@@ -93,6 +94,7 @@ class Course {
   static heightmap::HeightmapOptions heightmap_options(const ClutterDriftOptions& o) {
     heightmap::HeightmapOptions h;
     h.filter.resolution = o.heightmap_resolution;
+    if (!o.free_space) h.filter.free_space_band = 0;
     h.views = o.depth.views;
     return h;
   }
@@ -111,12 +113,20 @@ class Course {
     const auto true_at = [&](int ix, int iy) { return truth[static_cast<size_t>(iy + k) * wide + (ix + k)]; };
     std::vector<double> all, floor;
     std::map<int, std::vector<double>> along;   // verbose: floor errors per 0.25 m of x
+    std::map<int, std::pair<double, double>> bar_rows;   // per 1 cm strip of world y: the bar's first and last x
+    size_t too_high = 0;
     for (int iy = 0; iy < g.height; ++iy)
       for (int ix = 0; ix < g.width; ++ix) {
         const float h = g.heights[g.index(ix, iy)];
         if (std::isnan(h)) continue;
         const double t = true_at(ix, iy), e = 1e3 * (h - t);
         all.push_back(std::abs(e));
+        if (e > 20) ++too_high;
+        const Eigen::Vector3d w = odom_in_world_ * Eigen::Vector3d(g.center_x(ix), g.center_y(iy), h);
+        if (w.x() > kBarNear - 0.13 && w.x() < kBarFar + 0.13 && w.y() > kCentreY - 0.5 && w.y() < kCentreY + 0.5 && w.z() > 0.03) {
+          const auto it = bar_rows.try_emplace(static_cast<int>(std::floor(w.y() * 100)), w.x(), w.x()).first;
+          it->second = {std::min(it->second.first, w.x()), std::max(it->second.second, w.x())};
+        }
         bool flat = true;
         for (auto [dx, dy] : {std::pair{k, 0}, {-k, 0}, {0, k}, {0, -k}}) flat = flat && std::abs(true_at(ix + dx, iy + dy) - t) < 1e-3;
         if (flat) floor.push_back(e);
@@ -128,6 +138,10 @@ class Course {
     r.floor_cells = floor.size();
     if (all.empty()) return r;
     r.median_abs_mm = quantile(all, 0.5);
+    r.too_high_pct = 100.0 * static_cast<double>(too_high) / static_cast<double>(all.size());
+    std::vector<double> widths;
+    for (const auto& [row, x] : bar_rows) widths.push_back(1e3 * (x.second - x.first + g.resolution));
+    if (!widths.empty()) r.bar_width_mm = quantile(widths, 0.5);
     r.p95_abs_mm = quantile(all, 0.95);
     if (floor.empty()) return r;
     r.floor_median_mm = quantile(floor, 0.5);

@@ -22,6 +22,7 @@ namespace humanav::bench {
 
 struct ClutterDriftOptions {
   uint64_t seed = 1;
+  bool free_space = true;                  // the heightmap clears cells rays pass under (HeightFilterOptions::free_space_band)
   std::string world = "clutter_course";
   double head_pitch = 20.0 * M_PI / 180;   // + the RGB-D mount's 30 deg = 50 deg down (thesis 5.5)
   double heightmap_resolution = 0.004;     // thesis 5.5.1
@@ -48,6 +49,8 @@ struct HeightmapError {
   size_t cells = 0, floor_cells = 0;
   double median_abs_mm = 0, p95_abs_mm = 0;
   double floor_median_mm = 0, floor_median_abs_mm = 0, floor_p95_abs_mm = 0;   // signed median: high (+) or low (-)
+  double too_high_pct = 0;     // known cells more than 2 cm above the true surface (obstacles mapped too wide)
+  double bar_width_mm = 0;     // the bar (4 cm, x 1.18-1.22) as mapped: extent above 3 cm, median over 1 cm strips of y 0.5-1.5
 };
 
 struct ClutterDriftResult {

@@ -70,7 +70,8 @@ struct CombinedCloud {
   geometry::Pose3 stance_sole_in_odom;           // odometry's stance sole at the reference stamp
   pcl::PointCloud<pcl::PointXYZ>::Ptr points;    // both views, odom frame
   std::vector<float> ranges;                     // per point, distance from its camera (m)
-  std::array<Eigen::Vector3d, 2> cameras_in_odom;
+  std::array<Eigen::Vector3d, 2> cameras_in_odom;   // where the older / newer view's points were seen from
+  size_t newer_first = 0;                          // index of the newer view's first point
   std::array<int64_t, 2> view_stamps{};
   double head_pitch = 0;                         // both views' (the navigator raises them beside tall obstacles)
 };

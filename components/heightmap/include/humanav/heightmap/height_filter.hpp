@@ -18,6 +18,8 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -43,6 +45,21 @@ struct HeightFilterOptions {
   // one replaces the belief, a lower one is not fused. Without this the Kalman rule averages a
   // 0.40 m box top with the floor under its overhang into a height the arms pass over. 0: off.
   double surface_gap = 0.03;
+  // Free space clears stale surfaces (an extension of 5.2, like an occupancy map's free cells): a
+  // ray from the camera to a point that passes through a known cell more than free_space_margin
+  // (and 3 sigma) but less than free_space_band below its height shows that nothing stands there
+  // - an obstacle on the floor is solid down to it, so the ray would have ended on it. Such cells
+  // are left by a cloud placed a centimetre or two off, since the higher of two surfaces stays
+  // (surface_gap): the clutter course's 4 cm bar read 6-8 cm wide. A cleared cell is unknown
+  // until measured (by the same cloud, usually). A ray passes under an overhang's top by more
+  // than the band (the passage's arm boxes: 0.28 m thick), so overhangs stay; a thinner one
+  // (a shelf under 10 cm thick) would be cleared. Needs the viewpoints (insert); 0: off.
+  double free_space_band = 0.10;
+  double free_space_margin = 0.03;
+  // The last stretch of a ray before its point clears nothing: a vertical face's points fall into
+  // the cells of its top edge.
+  double free_space_skip = 0.01;
+  int free_space_stride = 4;   // every n-th point's ray clears (the rays of a cloud overlap densely)
 };
 
 /// Why the options are unusable (empty when fine).
@@ -52,7 +69,16 @@ struct InsertStats {
   size_t points = 0, used = 0, outside_limit = 0, not_finite = 0;
   size_t cells_updated = 0, cells_new = 0;
   size_t cells_raised = 0, below_surface = 0;   // surface_gap: a higher surface replaced the belief / a lower one not fused
+  size_t cells_cleared = 0;                     // free space: a ray passed under the cell's surface
   double seconds = 0;                        // thread CPU time of the update
+};
+
+/// Where a cloud's points were seen from: points [0, split) from origins[0], the rest from
+/// origins[1] (a combined cloud's two views; map frame).
+struct Viewpoints {
+  std::array<Eigen::Vector3f, 2> origins;
+  size_t split = 0;
+  const Eigen::Vector3f& of(size_t point) const { return origins[point < split ? 0 : 1]; }
 };
 
 class HeightFilter {
@@ -62,7 +88,9 @@ class HeightFilter {
   /// Integrates one cloud (map frame, z up) whose points were measured at `ranges` (m) from
   /// the sensor (same size as the cloud).
   /// `walked`: the robot's path length so far (m), for the prediction step.
-  InsertStats insert(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& ranges, double walked = 0);
+  /// `from`: the viewpoints, for clearing cells by free space (free_space_band); none: no clearing.
+  InsertStats insert(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& ranges, double walked = 0,
+                     const Viewpoints* from = nullptr);
 
   const grid::HeightGrid& grid() const { return grid_; }
   const HeightFilterOptions& options() const { return options_; }
@@ -72,6 +100,8 @@ class HeightFilter {
   void grow_to(double xmin, double ymin, double xmax, double ymax);
   double sigma_z(float range) const;
   int other_surface(double h, double var_h, double z, double var_z) const;
+  void clear_free_space(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<char>& usable, const Viewpoints& from,
+                        InsertStats& s);
 
   HeightFilterOptions options_;
   grid::HeightGrid grid_;
@@ -80,6 +110,7 @@ class HeightFilter {
   std::vector<size_t> touched_;
   std::vector<float> walked_at_;      // per cell: the path length when it was last updated
   size_t known_ = 0;
+  float highest_ = -std::numeric_limits<float>::infinity();   // the highest height ever set: rays above it clear nothing
 };
 
 }  // namespace humanav::heightmap
