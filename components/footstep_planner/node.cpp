@@ -142,6 +142,10 @@ struct FootstepNode {
       return publish_failure(m.id, "goal rejected: " + why);
     }
     component.count_in();
+    if (goal && m.id == goal_id && plan && plan->ok()) {   // asked again: the answer was missed
+      component.log().info("goal {}: asked again; the plan is sent again", goal_id);
+      return publish(goal_id, plan->steps(), plan->cost, plan->epsilon, plan->planning_time_s);
+    }
     goal_id = m.id;
     goal = humanav::geometry::to_pose2(msg::to_pose3(m.pose));
     planner->options().goal_position_tolerance = m.position_tolerance;

@@ -231,6 +231,8 @@ nav::FootstepExecutorOptions read_footstep_options(humanav::runtime::Params& p) 
   o.update_timeout_s = p.get_in_range("footsteps.update_timeout_s", o.update_timeout_s, 0.1, 60.0,
                                       "s to wait for depth_odometry and the heightmap after the views");
   o.plan_timeout_s = p.get_in_range("footsteps.plan_timeout_s", o.plan_timeout_s, 0.5, 600.0, "s to wait for a footstep plan");
+  o.plan_retry_s = p.get_in_range("footsteps.plan_retry_s", o.plan_retry_s, 0.5, 600.0,
+                                  "s without the planner's answer before the request is sent again");
   o.max_deviation = p.get_in_range("footsteps.max_deviation", o.max_deviation, 0.001, 0.5, "m a stance sole may be off its plan (planar)");
   o.max_special_deviation = p.get_in_range("footsteps.max_special_deviation", o.max_special_deviation, 0.001, 0.5,
                                            "m before a T-step, or a step-over / onto / down from a planar stance");

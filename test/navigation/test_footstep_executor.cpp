@@ -445,6 +445,21 @@ TEST(FootstepExecutor, FailsWithTheReason) {
   }
 }
 
+TEST(FootstepExecutor, AnUnansweredPlanRequestIsSentAgainWithTheSameId) {
+  // plan/footstep_goal is volatile: a planner that was still starting up never saw the request.
+  Harness h;
+  h.handle(h.executor.on_goal(goal_at(0.4)));
+  h.run(6.0);
+  ASSERT_EQ(h.requests.size(), 1u);
+  h.run(nav::FootstepExecutorOptions{}.plan_retry_s + 0.1);
+  ASSERT_EQ(h.requests.size(), 2u);
+  EXPECT_EQ(h.requests[1].id, h.requests[0].id);
+  ASSERT_FALSE(h.notes.empty());
+  EXPECT_NE(h.notes.back().find("asked again"), std::string::npos) << h.notes.back();
+  h.handle(h.executor.on_plan(h.requests[1].id, straight_plan(6)));
+  EXPECT_FALSE(h.commands.empty());
+}
+
 TEST(FootstepExecutor, AnEmptyPlanThatWasFoundMeansAtTheGoal) {
   Harness h;
   h.handle(h.executor.on_goal(goal_at(0.1)));   // beyond its tolerance by the executor's measure, within by the planner's

@@ -52,7 +52,7 @@ std::string validate(const FootstepExecutorOptions& o) {
   if (o.steps_per_stop < 1) return "steps_per_stop must be >= 1";
   if (!(o.view_yaw > 0 && o.view_yaw < M_PI / 2)) return "view_yaw must be in (0, 90) deg";
   if (!(o.max_look_yaw >= 0 && o.max_look_yaw + o.view_yaw < 2.0)) return "max_look_yaw + view_yaw must stay within the head's yaw range (2.0 rad)";
-  for (double t : {o.settle_s, o.turn_s, o.hold_s, o.sweep_s, o.return_s, o.update_timeout_s, o.plan_timeout_s, o.walk_timeout_s})
+  for (double t : {o.settle_s, o.turn_s, o.hold_s, o.sweep_s, o.return_s, o.update_timeout_s, o.plan_timeout_s, o.plan_retry_s, o.walk_timeout_s})
     if (!(t > 0)) return "times must be positive";
   if (!(o.max_deviation > 0 && o.max_special_deviation > 0 && o.together_tolerance > 0)) return "tolerances must be positive";
   if (!(o.separation > 0.08 && o.separation < 0.2)) return "separation must be in (0.08, 0.2) m";
@@ -210,6 +210,12 @@ ExecutorOutput FootstepExecutor::tick(int64_t now_ns) {
     }
     case Phase::requesting:
       if (in_phase > o.plan_timeout_s) return fail("no footstep plan within " + std::to_string(static_cast<int>(o.plan_timeout_s)) + " s");
+      if (1e-9 * static_cast<double>(now_ns_ - request_sent_ns_) >= o.plan_retry_s) {
+        request_sent_ns_ = now_ns_;
+        out.request = PlanRequest{pending_request_, goal_.pose, goal_.position_tolerance, goal_.yaw_tolerance};
+        out.notes.push_back("no answer to plan request " + std::to_string(pending_request_) + " within " +
+                            std::to_string(static_cast<int>(o.plan_retry_s)) + " s: asked again (is footstep_planner running?)");
+      }
       return out;
     case Phase::walking:
       if (in_phase > o.walk_timeout_s) return fail("the walking controller did not finish the steps within " +
@@ -298,6 +304,7 @@ ExecutorOutput FootstepExecutor::request_plan(ExecutorOutput out) {
   phase_ = Phase::requesting;
   phase_since_ns_ = now_ns_;
   pending_request_ = ++request_id_;
+  request_sent_ns_ = now_ns_;
   out.request = PlanRequest{pending_request_, goal_.pose, goal_.position_tolerance, goal_.yaw_tolerance};
   return set_state(status_.replans > 0 ? NavState::replanning : NavState::planning, "waiting for the footstep plan", std::move(out));
 }
