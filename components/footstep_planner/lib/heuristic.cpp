@@ -202,7 +202,7 @@ void for_each_edge(int nx, int ny, int i, const std::vector<float>& top, const s
       const int j = y * nx + x;
       const float a = top[i], b = top[j];
       const double dh = (std::isnan(a) || std::isnan(b)) ? 0.0 : std::abs(a - b);   // unknown: free
-      double step = cell * std::hypot(dx, dy);
+      double step = dx && dy ? M_SQRT2 * cell : cell;
       if (dh > params.level) {
         if (!params.can_change_height || dh > params.max_step_height) continue;
         step += standable[i] && standable[j] ? params.level_change_cost : params.elevation_cost;
@@ -242,17 +242,88 @@ struct Jump {
   double length = 0, extra = 0;
 };
 
-/// A jump from walk cell i along the ray (ux, uy): to the first walk cell beyond a stretch of
-/// other cells within `reach` cells, with at most one rise and one drop (each and the ends within
-/// max_step_height) - a T-step and a special action; without any, only with params.squeeze.
-Jump jump_along(int nx, int ny, int i, double ux, double uy, int reach, const std::vector<float>& top,
-                const std::vector<uint8_t>& walk, const HeuristicParams& params) {
+/// The heightmap itself under the coarse cells, for what 2 cm cells do not resolve.
+struct FineMap {
+  const TerrainMap& map;
+  double origin_x, origin_y, cell;   // of the coarse grid
+  /// Length along the line between the centres of coarse cells (x0, y0) and (x1, y1) from the
+  /// first to the last map cell above `above` (a bar's extent along a jump; unknown cells and
+  /// dropouts inside it do not shorten it), sampled every half map cell.
+  double bar_extent(int x0, int y0, int x1, int y1, float above) const {
+    const double ax = origin_x + (x0 + 0.5) * cell, ay = origin_y + (y0 + 0.5) * cell;
+    const double bx = origin_x + (x1 + 0.5) * cell, by = origin_y + (y1 + 0.5) * cell;
+    const double length = std::hypot(bx - ax, by - ay);
+    const int n = static_cast<int>(std::ceil(length / (0.5 * map.resolution)));
+    double first = -1, last = -1;
+    for (int k = 0; k <= n; ++k) {
+      const double t = n ? static_cast<double>(k) / n : 0.0;
+      const int ix = map.cell_x(ax + t * (bx - ax)), iy = map.cell_y(ay + t * (by - ay));
+      if (!map.inside(ix, iy)) continue;
+      const float h = map.at(ix, iy);
+      if (std::isnan(h) || !(h > above)) continue;
+      if (first < 0) first = t * length;
+      last = t * length;
+    }
+    return first < 0 ? 0.0 : last - first + map.resolution;
+  }
+  /// The longest extent a bar a step-over clears can show along a ray: its width seen up to
+  /// pi / 16 off its normal (16 rays), plus a map cell either side for the cells it touches.
+  double widest_bar(const HeuristicParams& params) const {
+    return params.max_high_bar_width / std::cos(M_PI / 16) + 2 * map.resolution;
+  }
+};
+
+/// Whether the arms hit terrain on a jump from cell (x0, y0) to (x1, y1): the T-step and the
+/// special action face along the jump and sweep the arms params.arm_reach beside the robot's
+/// centre (both sides) at params.arm_clearance and more above the sole (5.3.3: the lowest points
+/// of those IHMs there; heuristic.hpp), in the T posture at the takeoff and at the landing.
+/// Terrain that high there collides with every such action, so no jump; unknown cells never
+/// block. Only the two ends: between them the robot's path leaves the ray's straight line (the
+/// T-step's side step, the 16 rays' headings), and testing the line too refused jumps the planner
+/// makes (benchmark seed 1 map 3 problem 4, seed 2 map 4 problem 8). `z` is the higher end.
+bool arms_blocked(int nx, int ny, int x0, int y0, int x1, int y1, float z, const std::vector<float>& top,
+                  const HeuristicParams& params) {
+  if (params.arm_reach <= 0 || std::isnan(z)) return false;
+  const double length = std::hypot(x1 - x0, y1 - y0);
+  if (length <= 0) return false;
+  const double lx = -(y1 - y0) / length * params.arm_reach / params.cell, ly = (x1 - x0) / length * params.arm_reach / params.cell;
+  const float high = z + static_cast<float>(params.arm_clearance);
+  for (const auto& [px, py] : {std::pair<int, int>{x0, y0}, std::pair<int, int>{x1, y1}})
+    for (int side : {-1, 1}) {
+      const int ax = static_cast<int>(std::lround(px + side * lx)), ay = static_cast<int>(std::lround(py + side * ly));
+      if (ax < 0 || ay < 0 || ax >= nx || ay >= ny) continue;
+      if (top[static_cast<size_t>(ay) * nx + ax] >= high) return true;
+    }
+  return false;
+}
+
+/// The cells along one of the 16 rays of the jumps: offsets at 1, 2, ... cells from its start.
+struct Ray {
+  std::vector<std::pair<int, int>> steps;
+};
+
+std::vector<Ray> jump_rays(int reach) {
+  std::vector<Ray> rays(16);
+  for (int r = 0; r < 16; ++r)
+    for (int k = 1; k <= reach; ++k)
+      rays[r].steps.emplace_back(static_cast<int>(std::lround(k * std::cos(r * M_PI / 8))),
+                                 static_cast<int>(std::lround(k * std::sin(r * M_PI / 8))));
+  return rays;
+}
+
+/// A jump from walk cell i along `ray`: to the first walk cell beyond a stretch of other cells
+/// within the ray's length (jump_length), with at most one rise and one drop (each and the ends
+/// within max_step_height) - a T-step and a special action; without any, only with params.squeeze.
+Jump jump_along(int nx, int ny, int i, const Ray& ray, const std::vector<float>& top,
+                const std::vector<uint8_t>& walk, const HeuristicParams& params, const FineMap& fine) {
   const int cx = i % nx, cy = i / nx;
   float prev = top[i], start = top[i];
   int rises = 0, drops = 0, last = i;
   bool left_walk = false;
-  for (int k = 1; k <= reach; ++k) {
-    const int x = cx + static_cast<int>(std::lround(k * ux)), y = cy + static_cast<int>(std::lround(k * uy));
+  int bar_first = -1, bar_last = -1;   // samples above the start (a bar between a rise and a drop)
+  float bar_top = -std::numeric_limits<float>::infinity();
+  for (int k = 1; k <= static_cast<int>(ray.steps.size()); ++k) {
+    const int x = cx + ray.steps[k - 1].first, y = cy + ray.steps[k - 1].second;
     if (x < 0 || y < 0 || x >= nx || y >= ny) return {};
     const int j = y * nx + x;
     if (j == last) continue;
@@ -266,6 +337,10 @@ Jump jump_along(int nx, int ny, int i, double ux, double uy, int reach, const st
     if (!std::isnan(h)) prev = h;
     if (std::isnan(start)) start = h;
     if (rises > 1 || drops > 1) return {};
+    if (!std::isnan(h) && !std::isnan(start) && h - start > params.level) {
+      if (bar_first < 0) bar_first = k;
+      bar_last = k, bar_top = std::max(bar_top, h - start);
+    }
     if (!walk[j]) {
       left_walk = true;
       continue;
@@ -274,6 +349,13 @@ Jump jump_along(int nx, int ny, int i, double ux, double uy, int reach, const st
     if (!elevating && (!left_walk || !params.squeeze)) return {};   // no special action: planar edges or nothing
     if (elevating && !params.can_change_height) return {};
     if (!std::isnan(h) && !std::isnan(start) && std::abs(h - start) > params.max_step_height) return {};
+    if (arms_blocked(nx, ny, cx, cy, x, y, std::max(start, h), top, params)) return {};
+    // a step-over clears a bar this high only when it fits between the T-step's foot and the
+    // landing heel; its extent along the ray is at most the width plus a cell diagonal
+    if (rises && drops && bar_top > params.high_bar &&
+        ((bar_last - bar_first) * params.cell > params.max_high_bar_width + M_SQRT2 * params.cell ||
+         fine.bar_extent(cx, cy, x, y, start + static_cast<float>(params.level)) > fine.widest_bar(params)))
+      return {};
     return {j, std::hypot(x - cx, y - cy), elevating ? params.level_change_cost : 0.0};
   }
   return {};
@@ -283,8 +365,8 @@ Jump jump_along(int nx, int ny, int i, double ux, double uy, int reach, const st
 /// between walk cells at one height, jumps along 16 rays (symmetric: the robot's move from j to i
 /// crosses the same cells).
 void walk_search(int nx, int ny, const std::vector<float>& top, const std::vector<uint8_t>& walk, double cell,
-                 const HeuristicParams& params, std::vector<float>& cost, Open& open) {
-  const int reach = static_cast<int>(std::ceil(params.jump_length / cell));
+                 const HeuristicParams& params, const FineMap& fine, std::vector<float>& cost, Open& open) {
+  const std::vector<Ray> rays = jump_rays(static_cast<int>(std::ceil(params.jump_length / cell)));
   auto relax = [&](int j, double next) {
     if (next < cost[j]) cost[j] = static_cast<float>(next), open.push({static_cast<float>(next), j});
   };
@@ -298,10 +380,10 @@ void walk_search(int nx, int ny, const std::vector<float>& top, const std::vecto
         const int x = cx + dx, y = cy + dy;
         if ((!dx && !dy) || x < 0 || y < 0 || x >= nx || y >= ny) continue;
         const int j = y * nx + x;
-        if (walk[j] && !(std::abs(top[i] - top[j]) > params.level)) relax(j, c + cell * std::hypot(dx, dy));
+        if (walk[j] && !(std::abs(top[i] - top[j]) > params.level)) relax(j, c + (dx && dy ? M_SQRT2 * cell : cell));
       }
     for (int r = 0; r < 16; ++r) {
-      const Jump jump = jump_along(nx, ny, i, std::cos(r * M_PI / 8), std::sin(r * M_PI / 8), reach, top, walk, params);
+      const Jump jump = jump_along(nx, ny, i, rays[r], top, walk, params, fine);
       if (jump.target >= 0) relax(jump.target, c + cell * jump.length + jump.extra);
     }
   }
@@ -338,31 +420,89 @@ DijkstraHeuristic::DijkstraHeuristic(const TerrainMap& map, double goal_x, doubl
     open.push({0.f, i});
   });
   if (params.walk_and_jump) {
+    HeuristicParams jump_params = params;
+    jump_params.cell = cell;
     std::vector<uint8_t> walk = walk_cells(top, nx_, ny_, static_cast<int>(std::lround(params.walk_margin / cell)), params.flatness);
     for_each_goal_cell(nx_, ny_, origin_x_, origin_y_, cell, goal_x, goal_y, tolerance, [&](int i) { walk[i] = 1; });
-    walk_search(nx_, ny_, top, walk, cell, params, cost_, open);
+    walk_search(nx_, ny_, top, walk, cell, jump_params, FineMap{map, origin_x_, origin_y_, cell}, cost_, open);
     keep.assign(cost_.size(), 0);
     for (size_t i = 0; i < cost_.size(); ++i)
       if (std::isfinite(cost_[i])) keep[i] = walk[i], open.push({cost_[i], static_cast<int>(i)});
   }
   // every other cell (all of them without walk_and_jump) with the plain edges; a walk cell the
   // walk search reached keeps its cost, so the cells between two bars are no short cut
+  if (keep.empty()) {
+    plain_search(top, cell, params, std::vector<uint8_t>(cost_.size(), 0), open);
+  } else {
+    fringe_search(top, keep, cell, params, open);
+    // cells farther than a jump from every walk cell the walk search reached (inside a region the
+    // robot does not fit): from the cells that have a cost, never lowering one
+    std::vector<uint8_t> fixed(cost_.size());
+    for (size_t i = 0; i < cost_.size(); ++i)
+      if (std::isfinite(cost_[i])) fixed[i] = 1, open.push({cost_[i], static_cast<int>(i)});
+    plain_search(top, cell, params, fixed, open);
+  }
+  if (core && !core->empty() && heading_bins > 0 && heading_bins <= 64) {
+    bins_ = heading_bins;
+    compute_blocked(map, top, *core, goal_x, goal_y, tolerance);
+    search_intervals(top, params, goal_x, goal_y, tolerance);
+  }
+}
+
+// Dijkstra with the thesis' edges (for_each_edge) from the seeded cells; cells marked `fixed` keep
+// their costs.
+void DijkstraHeuristic::plain_search(const std::vector<float>& top, double cell, const HeuristicParams& params,
+                                     const std::vector<uint8_t>& fixed, Open& open) {
   while (!open.empty()) {
     const auto [c, i] = open.top();
     open.pop();
     if (c > cost_[i]) continue;
     for_each_edge(nx_, ny_, i, top, standable_, cell, params, [&, c = c](int j, double step) {
       const float next = static_cast<float>(c + step);
-      if (next < cost_[j] && (keep.empty() || !keep[j])) {
+      if (next < cost_[j] && !fixed[j]) {
         cost_[j] = next;
         open.push({next, j});
       }
     });
   }
-  if (core && !core->empty() && heading_bins > 0 && heading_bins <= 64) {
-    bins_ = heading_bins;
-    compute_blocked(map, top, *core, goal_x, goal_y, tolerance);
-    search_intervals(top, params, goal_x, goal_y, tolerance);
+}
+
+// Pass 2 of walk_and_jump: from the walk cells the walk search reached (`keep`, costs kept) into
+// the other cells with the thesis' edges, but at most params.jump_length away from the walk cell
+// a path left and over at most one height change: the robot crosses a stretch where it does not
+// fit in one move of at most that length (a T-step and a special action), so a cell farther in is
+// no place it passes through, and the far side of a bar (a rise and a drop) is one only where the
+// walk search found the jump (a bar too wide to step over: the cells in front of it took the
+// goal's cost from behind it, 1.4 m below the walk cells 6 cm further back).
+// Without the bound the plain edges carry the goal's cost along a corridor of such cells (a 15 cm
+// strip between a platform's edge and a block on it) to its far end, below the way round the
+// walk cells there have: a basin of 10^6 states for ARA*'s first search (map 6 problem 0).
+void DijkstraHeuristic::fringe_search(const std::vector<float>& top, const std::vector<uint8_t>& keep, double cell,
+                                      const HeuristicParams& params, Open& open) {
+  std::vector<float> stretch(cost_.size(), 0.f);   // path length since the last kept walk cell
+  std::vector<uint8_t> changes(cost_.size(), 0);   // height changes since then
+  std::vector<float> known = top;                   // the last known height on the way (unknown hides no change)
+  const float limit = static_cast<float>(params.jump_length);
+  while (!open.empty()) {
+    const auto [c, i] = open.top();
+    open.pop();
+    if (c > cost_[i]) continue;
+    const int cx = i % nx_, cy = i / nx_;
+    for_each_edge(nx_, ny_, i, top, standable_, cell, params, [&, c = c, i = i](int j, double step) {
+      if (keep[j]) return;
+      const float length = static_cast<float>(j % nx_ != cx && j / nx_ != cy ? M_SQRT2 * cell : cell);
+      const float far = stretch[i] + length;
+      const float before = known[i];
+      const int changed = changes[i] + (std::abs(top[j] - before) > params.level ? 1 : 0);   // NaN: none
+      const float next = static_cast<float>(c + step);
+      if (far <= limit && changed <= 1 && next < cost_[j]) {
+        cost_[j] = next;
+        stretch[j] = far;
+        changes[j] = static_cast<uint8_t>(changed);
+        known[j] = std::isnan(top[j]) ? before : top[j];
+        open.push({next, j});
+      }
+    });
   }
 }
 
@@ -534,6 +674,10 @@ double DijkstraHeuristic::distance(double x, double y, double theta) const {
   const int bin = std::clamp(static_cast<int>(std::floor((wrapped + M_PI) / (2 * M_PI) * bins_)), 0, bins_ - 1);
   const size_t i = static_cast<size_t>(cy) * nx_ + cx;
   for (int k = first_interval_[i]; k < first_interval_[i + 1]; ++k)
+    // Not combined with the walk-and-jump cost: that graph has no walk cell in the clutter course's
+    // 0.30 m passage (its foot-level gap is narrower than a 14 cm flat square), so the maximum
+    // sent the sideways way through it to the cost of a detour, and the scenario's replans timed
+    // out at 5 s (reached with 0 collisions on seeds 1 and 2 without it).
     if (intervals_[k].bins >> bin & 1) return std::max(0.0, intervals_[k].cost - 0.71 * cell_);
   return std::numeric_limits<double>::infinity();   // the body does not fit: a dead end
 }

@@ -59,8 +59,23 @@ TerrainMap random_map(std::mt19937& rng) {
   return m;
 }
 
+/// Whether the robot standing at `centre` can take any action (the planner's start states: either
+/// foot the stance, feet together). A start it can stand at but not leave is no problem (seed 2
+/// map 3 problem 8: "no path" after the 2 start states).
+bool can_move(const TerrainMap& map, const TerrainIndex& index, const FootstepPlanner& planner, const Pose2& centre) {
+  double z = 0;
+  if (planner.standing_problem(map, centre, &z)) return false;
+  for (Foot f : {Foot::right, Foot::left}) {
+    const FootState s{humanav::geometry::compose(centre, {0, f == Foot::right ? -0.0475 : 0.0475, 0}), f, Context::together, z};
+    for (int a : planner.actions().allowed(Context::together))
+      if (planner.successor(map, index, s, a)) return true;
+  }
+  return false;
+}
+
 std::vector<Problem> random_problems(const TerrainMap& map, const FootstepPlanner& planner, int map_index, int count,
                                      std::mt19937& rng) {
+  const TerrainIndex index(map);
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<Problem> out;
   auto pose = [&] { return Pose2{0.2 + 2.1 * u(rng), 0.2 + 2.1 * u(rng), M_PI * (2 * u(rng) - 1)}; };
@@ -72,6 +87,10 @@ std::vector<Problem> random_problems(const TerrainMap& map, const FootstepPlanne
     const double d = std::hypot(p.goal.x - p.start.x, p.goal.y - p.start.y);
     if (d < 1.5 || d > 3.0) continue;
     if (planner.standing_problem(map, p.start) || planner.standing_problem(map, p.goal)) continue;
+    if (!can_move(map, index, planner, p.start)) {
+      std::printf("map %d: a start the robot cannot leave skipped (%.3f, %.3f)\n", map_index, p.start.x, p.start.y);
+      continue;
+    }
     // the two must be connected (thesis: every problem was solvable)
     const DijkstraHeuristic reach(map, p.goal.x, p.goal.y, planner.options().goal_position_tolerance, params);
     if (!std::isfinite(reach.distance(p.start.x, p.start.y))) continue;

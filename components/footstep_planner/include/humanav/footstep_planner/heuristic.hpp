@@ -8,6 +8,8 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <queue>
 #include <vector>
 
 namespace humanav::footstep_planner {
@@ -39,6 +41,17 @@ struct HeuristicParams {
   // also jumps without a height change, past narrow spots (off: on the benchmark they open false
   // short cuts between blocks and platform corners; docs/footstep_planning.md)
   bool squeeze = false;
+  // No jump where the arms hit terrain: the T-step and the special actions sweep the arms
+  // 16-30 cm beside the robot's centre line, at 17 cm and more above the sole (the lowest points
+  // of their IHMs there, `humanav_fsp_generate_ihms`); a jump beside a block that tall is none.
+  double arm_reach = 0.18;      // m beside the robot at the takeoff and the landing (0: no arm test)
+  double arm_clearance = 0.17;  // m above the higher end of the jump
+  // No step-over jump across a bar higher than the T-step's swing foot clears (3.5 cm, the lowest
+  // point of its IHM) and wider than fits between that foot (14 cm ahead of the stance sole) and
+  // the step-over's landing heel (19 cm): docs/footstep_planning.md, "bars up to ~5 cm wide".
+  double high_bar = 0.035;            // m above the jump's start
+  double max_high_bar_width = 0.05;   // m
+  double cell = 0.02;           // m: the coarse grid (set by DijkstraHeuristic)
   static HeuristicParams for_actions(const ActionSet& actions);
 };
 
@@ -72,11 +85,14 @@ struct BodyCore {
 /// square of 2 walk_margin around is flat), joined by planar edges at one height and by jumps
 /// along 16 rays to the first walk cell beyond a stretch of other cells (<= jump_length, at most
 /// one rise and one drop: a T-step and a special action, + level_change_cost; with
-/// params.squeeze also none: past a narrow spot); then every other cell from the walk cells with
-/// the plain edges, the walk cells keeping their costs. So two bars closer than the robot's width
-/// are not a corridor, and a place where no special action can start or land is no crossing. Not a
+/// params.squeeze also none: past a narrow spot; none where the arms hit terrain beside it or over
+/// a bar too wide for a step-over); then the other cells from the walk cells with the plain edges,
+/// at most jump_length from the walk cell and over at most one height change, the walk cells
+/// keeping their costs; then the rest from the cells with a cost, never lowering one. So two bars
+/// closer than the robot's width are not a corridor, a place where no special action can start or
+/// land is no crossing, and no cost travels across a region the robot does not fit through. Not a
 /// strict lower bound (a gap the robot walks through may hold no walk cell); the body-aware search
-/// below uses the plain edges.
+/// below uses the plain edges alone (with the walk-and-jump value as a floor it closed the 0.30 m passage).
 /// With a BodyCore, also over (cell, heading bin): a heading is passable at a cell unless the
 /// core, placed anywhere in the cell at any heading of the bin, meets terrain that makes the state
 /// a dead end; turning within a cell is free (the heuristic does not charge for turns), so the
@@ -103,6 +119,11 @@ class DijkstraHeuristic {
     uint64_t bins;   // passable heading bins of this node
     float cost;
   };
+  using Open = std::priority_queue<std::pair<float, int>, std::vector<std::pair<float, int>>, std::greater<>>;
+  void plain_search(const std::vector<float>& top, double cell, const HeuristicParams& params,
+                    const std::vector<uint8_t>& fixed, Open& open);
+  void fringe_search(const std::vector<float>& top, const std::vector<uint8_t>& keep, double cell,
+                     const HeuristicParams& params, Open& open);
   void compute_blocked(const TerrainMap& map, const std::vector<float>& top, const BodyCore& core,
                        double goal_x, double goal_y, double goal_tolerance);
   void search_intervals(const std::vector<float>& top, const HeuristicParams& params, double goal_x, double goal_y,
