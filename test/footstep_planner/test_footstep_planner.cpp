@@ -56,6 +56,24 @@ std::pair<double, double> x_extent(const Pose2& sole) {
 
 }  // namespace
 
+TEST(InverseHeightmap, TheCacheRemembersWhatMotionItWasAnimatedFrom) {
+  // A cache animated from another gait is regenerated, not trusted (load_or_generate_ihms).
+  EXPECT_EQ(ihms().motion(), motion_fingerprint());
+  EXPECT_EQ(motion_fingerprint(), motion_fingerprint());
+  IhmGeneratorOptions other;
+  other.mask_grow += 0.001;
+  EXPECT_NE(motion_fingerprint(other), motion_fingerprint());
+  const std::string path = ::testing::TempDir() + "/ihm_motion_test.bin";
+  IhmSet stale = ihms();
+  stale.set_motion(42);
+  ASSERT_TRUE(stale.save(path));
+  IhmSet loaded;
+  std::string why;
+  ASSERT_TRUE(loaded.load(path, why)) << why;
+  EXPECT_EQ(loaded.motion(), 42u);
+  EXPECT_EQ(loaded.size(), ihms().size());
+}
+
 TEST(InverseHeightmap, StepOverSweepsTheSwingFootHighAboveTheBar) {
   const auto* over = ihms().find({13, Context::t_posture, 0});
   ASSERT_NE(over, nullptr);
@@ -72,6 +90,29 @@ TEST(InverseHeightmap, StepOverSweepsTheSwingFootHighAboveTheBar) {
   // a planar step never lifts the foot that high
   const auto& planar = ihms().find({1, Context::forward, 0})->cells;
   EXPECT_LT(std::min_element(planar.begin(), planar.end(), [](auto& a, auto& b) { return a.min_z < b.min_z; })->min_z, 0.04);
+}
+
+TEST(Collision, AStepOverLandsItsFeetFartherFromTheBarThanAPlanarStep) {
+  // A 4 cm bar 6 cm high: from a stance at x 0.545 the T-step and step-over pass with the planar
+  // footprint margin (4 mm), but the lead lands too close for special_footprint_grow (12 mm);
+  // from 0.555 both pass (humanav_fsp_probe).
+  TerrainMap map = TerrainMap::flat(1.4, 1.0, 0.004);
+  map.fill_box(0.68, 0, 0.72, 1.0, 0.06);
+  const TerrainIndex index(map);
+  const auto crosses = [&](double stance_x, double special_grow) {
+    PlannerOptions o = exhaustive();
+    o.special_footprint_grow = special_grow;
+    const FootstepPlanner planner(ActionSet::nao(), ihms(), o);
+    const FootState stance{{stance_x, 0.5, 0.0436}, Foot::right, Context::together, 0};
+    std::string why;
+    const auto t = planner.successor(map, index, stance, 12, &why);
+    if (!t) return "T-step: " + why;
+    const auto over = planner.successor(map, index, t->to, 13, &why);
+    return over ? std::string("ok") : why;
+  };
+  EXPECT_EQ(crosses(0.545, 0.004), "ok");
+  EXPECT_NE(crosses(0.545, 0.012).find("lead footprint not flat"), std::string::npos) << crosses(0.545, 0.012);
+  EXPECT_EQ(crosses(0.555, 0.012), "ok");
 }
 
 TEST(Collision, StepOverAcceptsASixCentimetreBarAndRejectsATallerOne) {

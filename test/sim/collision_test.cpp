@@ -134,6 +134,32 @@ std::vector<RelativeFootstep> cross_sequence(FootstepAction action, double heigh
           step_between(Foot::left, right1, left1, action, 0.0)};
 }
 
+TEST(TStep, TheTurningFootSwingsLittleBeyondWhereItsToesStartedAndStaysOffTheStanceFoot) {
+  // The room a bar has before the step-over ends where the T-step's swept foot reaches (the
+  // planner's IHMs, docs/walking.md). Pivoting on the inner heel corner swung the foot 2.3 cm
+  // beyond where its toes started; on the inner edge under the ankle 1.1 cm.
+  const GaitParams gait;
+  RelativeFootstep t;
+  t.swing_foot = Foot::left;
+  t.displacement = {0.03, 0.125, M_PI / 2};
+  t.action = FootstepAction::t_step;
+  const GaitPhase phase = plan_step(standing_state(Foot::right, gait), t, true, true, gait);
+  const robot::Footprint foot;
+  const double toe = foot.center_x + 0.5 * foot.length;
+  double ahead = -1, inner = 1;
+  for (int k = 0; k <= 200; ++k) {
+    const Pose3 sole = sample_phase(phase, phase.duration * k / 200.0, gait).swing;
+    for (double fx : {toe, toe - foot.length})
+      for (double fy : {-0.5 * foot.width, 0.5 * foot.width}) {
+        const Eigen::Vector3d corner = sole * Eigen::Vector3d(fx, fy, 0);
+        ahead = std::max(ahead, corner.x());
+        if (corner.x() > toe - foot.length && corner.x() < toe) inner = std::min(inner, corner.y());
+      }
+  }
+  EXPECT_LT(ahead, toe + 0.012);   // 11.1 cm ahead of the stance sole (the inner heel pivot: 12.3)
+  EXPECT_GT(inner, 0.5 * foot.width);   // never over the stance foot (its outer edge)
+}
+
 TEST_F(Collisions, StepOverTheSixCentimetreBarAfterATStep) {
   const Scene scene = scene_with({box_ahead("bar", 0.135, {0.06, 1.0, 0.06}, false)});
   for (uint64_t seed : {1, 2, 3}) {

@@ -11,7 +11,7 @@ namespace humanav::footstep_planner {
 namespace {
 
 constexpr uint32_t kMagic = 0x4d484946;   // "FIHM"
-constexpr uint32_t kVersion = 2;
+constexpr uint32_t kVersion = 3;   // 3: the motion fingerprint after the version
 
 template <typename T>
 void put(std::ofstream& out, const T& v) {
@@ -175,6 +175,7 @@ bool IhmSet::write(const std::string& path) const {
   if (!out) return false;
   put(out, kMagic);
   put(out, kVersion);
+  put(out, motion_);
   put_ihm(out, standing_);
   put(out, static_cast<uint64_t>(maps_.size()));
   for (const auto& [key, ihm] : maps_) {
@@ -194,7 +195,7 @@ bool IhmSet::load(const std::string& path, std::string& why) {
   if (!get(in, magic) || magic != kMagic) return why = path + " is not an IHM file", false;
   if (!get(in, version) || version != kVersion) return why = path + " has IHM format " + std::to_string(version), false;
   IhmSet loaded;
-  if (!get_ihm(in, loaded.standing_) || !get(in, n)) return why = path + " is truncated", false;
+  if (!get(in, loaded.motion_) || !get_ihm(in, loaded.standing_) || !get(in, n)) return why = path + " is truncated", false;
   loaded.standing_.update_bounds();
   for (uint64_t i = 0; i < n; ++i) {
     int32_t a = 0, c = 0, b = 0;

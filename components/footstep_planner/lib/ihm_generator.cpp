@@ -393,21 +393,52 @@ IhmSet generate_ihms(const ActionSet& full, const IhmGeneratorOptions& o,
       if (progress) progress(m.name + " height " + std::to_string(h));
     }
   }
+  set.set_motion(motion_fingerprint(o));
   return set;
 }
 
 std::string default_ihm_cache_path() {
   if (const char* p = std::getenv("HUMANAV_IHM_CACHE")) return p;
-  if (const char* src = std::getenv("HUMANAV_SOURCE_DIR")) return std::string(src) + "/bench-results/cache/ihm_v2.bin";
+  if (const char* src = std::getenv("HUMANAV_SOURCE_DIR")) return std::string(src) + "/bench-results/cache/ihm_v3.bin";
   return {};
+}
+
+uint64_t motion_fingerprint(const IhmGeneratorOptions& o) {
+  uint64_t h = 1469598103934665603ull;   // FNV-1a over rounded numbers
+  auto mix = [&h](double v, double unit) {
+    const auto q = static_cast<int64_t>(std::llround(v / unit));
+    for (int b = 0; b < 8; ++b) h = (h ^ static_cast<uint64_t>((q >> (8 * b)) & 0xff)) * 1099511628211ull;
+  };
+  for (double v : {o.resolution, o.dt, o.point_spacing, o.mask_grow, o.extent_min_x, o.extent_max_x, o.extent_min_y, o.extent_max_y})
+    mix(v, 1e-6);
+  mix(o.safety_cells, 1);
+  const sim::GaitParams gait = sim::WalkingParams{}.gait;
+  const sim::GaitState standing = sim::standing_state(Foot::right, gait);
+  const ActionSet actions = ActionSet::nao();
+  for (const Action& a : actions.actions()) {
+    const bool special = a.kind != ActionKind::planar && a.kind != ActionKind::t_step;
+    const auto phase = sim::plan_step(standing, engine_step(Foot::left, special ? a.lead : a.step, a.kind, a.dz_max), true, true, gait);
+    for (int k = 0; k <= 15; ++k) {
+      const auto sample = sim::sample_phase(phase, phase.duration * k / 15.0, gait);
+      for (const Pose3* pose : {&sample.swing, &sample.torso}) {
+        for (int i = 0; i < 3; ++i) mix(pose->translation()[i], 1e-4);
+        for (int i = 0; i < 9; ++i) mix(pose->linear()(i / 3, i % 3), 1e-4);
+      }
+    }
+  }
+  return h;
 }
 
 IhmSet load_or_generate_ihms(const std::string& cache_path, std::string* note, const IhmGeneratorOptions& options) {
   IhmSet set;
   std::string why;
+  const uint64_t motion = motion_fingerprint(options);
   if (!cache_path.empty() && set.load(cache_path, why)) {
-    if (note) *note = "inverse heightmaps loaded from " + cache_path;
-    return set;
+    if (set.motion() == motion) {
+      if (note) *note = "inverse heightmaps loaded from " + cache_path;
+      return set;
+    }
+    why = cache_path + " was animated from another walking motion";
   }
   set = generate_ihms(ActionSet::nao(), options);
   if (cache_path.empty()) {

@@ -229,13 +229,14 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
     pose = {landed.ix * tables.cell, landed.iy * tables.cell, tables.theta[landed.bin]};
     return true;
   };
-  auto support_at = [&](const Pose2& sole, const GridPose& at, double reference_z, double& z, std::string& bad) {
+  auto support_at = [&](const Pose2& sole, const GridPose& at, double reference_z, double& z, std::string& bad,
+                        double grow) {
     FootprintSupport s;
-    auto* cached = cache ? cache->find(at.ix, at.iy, at.bin) : nullptr;
+    auto* cached = cache && grow == options_.footprint_grow ? cache->find(at.ix, at.iy, at.bin) : nullptr;
     if (cached && cached->known_plus_one > 0) {
       s.top = cached->top, s.bottom = cached->bottom, s.known = cached->known_plus_one - 1;
     } else {
-      s = footprint_support(map, sole, limits_, options_.footprint_grow, &summary);
+      s = footprint_support(map, sole, limits_, grow, &summary);
       if (cached) *cached = {static_cast<float>(s.top), static_cast<float>(s.bottom), s.known + 1};
     }
     if (!s.flat(options_.flatness)) {
@@ -256,7 +257,7 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
     if (!place(tables.landing, grid, from.sole, swing, a.step, out.grid, landing))
       return fail([] { return std::string("outside the controller's limits on the state grid"); });
     double z = 0;
-    if (!support_at(landing, out.grid, from.z, z, bad)) return fail([&] { return bad; });
+    if (!support_at(landing, out.grid, from.z, z, bad, options_.footprint_grow)) return fail([&] { return bad; });
     const double dz = z - from.z;
     if (dz < a.dz_min || dz > a.dz_max) return fail([&] { return "height difference " + fmt_cm(dz) + " (eq. 5.4)"; });
     const InverseHeightmap* ihm = ihms_.find({index, from.context, 0});
@@ -269,14 +270,16 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
   GridPose lead_grid;
   if (!place(tables.landing, grid, from.sole, swing, a.lead, lead_grid, out.lead))
     return fail([] { return std::string("lead step outside the controller's limits on the state grid"); });
-  if (!support_at(out.lead, lead_grid, from.z, out.z_lead, bad)) return fail([&] { return "lead " + bad; });
+  if (!support_at(out.lead, lead_grid, from.z, out.z_lead, bad, options_.special_footprint_grow))
+    return fail([&] { return "lead " + bad; });
   const double dz = out.z_lead - from.z;
   if (dz < a.dz_min || dz > a.dz_max) return fail([&] { return "lead height difference " + fmt_cm(dz) + " (eq. 5.4)"; });
   Pose2 trail;
   if (!place(tables.trail, &lead_grid, out.lead, from.stance, a.trail, out.grid, trail))
     return fail([] { return std::string("trail step outside the controller's limits on the state grid"); });
   double z_trail = 0;
-  if (!support_at(trail, out.grid, out.z_lead, z_trail, bad)) return fail([&] { return "trail " + bad; });
+  if (!support_at(trail, out.grid, out.z_lead, z_trail, bad, options_.special_footprint_grow))
+    return fail([&] { return "trail " + bad; });
   if (std::abs(z_trail - out.z_lead) > actions_[0].dz_max)
     return fail([&] { return "trail lands " + fmt_cm(z_trail - out.z_lead) + " off the lead"; });
   const InverseHeightmap* ihm = ihms_.find({index, Context::t_posture, height_bin(a.kind, dz)});

@@ -130,10 +130,10 @@ GaitPhase plan_step(const GaitState& state, const RelativeFootstep& step, bool s
   p.arm_end = step.swing_foot == Foot::right ? 1.0 : -1.0;   // the arm opposite the swing leg goes forward
   p.spread_start = state.arm_spread;
   p.spread_end = timing.arm_spread;
-  if (timing.pivot_on_inner_heel) {
+  if (timing.pivot_on_inner_edge) {
     const Footprint foot;   // the inner side of the swing foot faces the stance foot
     const double inner = step.swing_foot == Foot::left ? -1.0 : 1.0;
-    p.swing_pivot = Eigen::Vector3d(foot.center_x - 0.5 * foot.length, inner * 0.5 * foot.width, 0);
+    p.swing_pivot = Eigen::Vector3d(0, inner * 0.5 * foot.width, 0);
   }
   p.duration = timing.duration;
   p.double_support = timing.double_support_fraction * timing.duration;

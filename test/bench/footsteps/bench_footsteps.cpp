@@ -195,7 +195,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::string note;
-  const IhmSet ihms = load_or_generate_ihms(cache_dir + "/ihm_v2.bin", &note);
+  const IhmSet ihms = load_or_generate_ihms(cache_dir + "/ihm_v3.bin", &note);
   std::cout << note << "\n";
   PlannerOptions base;
   base.time_limit = long_limit;

@@ -84,6 +84,10 @@ class IhmSet {
   }
   size_t size() const { return maps_.size(); }
   const std::map<IhmKey, InverseHeightmap>& all() const { return maps_; }
+  /// What the IHMs were animated from (motion_fingerprint, ihm_generator.hpp): a cache made with
+  /// another walking motion is stale.
+  uint64_t motion() const { return motion_; }
+  void set_motion(uint64_t fingerprint) { motion_ = fingerprint; }
 
   bool save(const std::string& path) const;
   /// False (and `why`) when the file is missing, truncated or of another version.
@@ -93,6 +97,7 @@ class IhmSet {
   bool write(const std::string& path) const;
   std::map<IhmKey, InverseHeightmap> maps_;
   InverseHeightmap standing_;   // the robot standing with its feet together (start and goal checks)
+  uint64_t motion_ = 0;
 };
 
 }  // namespace humanav::footstep_planner

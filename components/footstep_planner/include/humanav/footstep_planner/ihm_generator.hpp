@@ -29,13 +29,18 @@ struct IhmGeneratorOptions {
 IhmSet generate_ihms(const ActionSet& actions, const IhmGeneratorOptions& options = {},
                      const std::function<void(const std::string&)>& progress = {});
 
-/// Loads `cache_path` if it holds IHMs (same format version), else generates and writes them
-/// there (an empty path: generate in memory). `note` says which happened.
+/// A hash of what the IHMs are animated from: the options and the walking engine's motion of
+/// every action (swing sole and torso at 16 instants of each, 0.1 mm / 1e-4 rad). A change of the
+/// gait (components/sim) changes it, so a cache generated before is regenerated, not trusted.
+uint64_t motion_fingerprint(const IhmGeneratorOptions& options = {});
+
+/// Loads `cache_path` if it holds IHMs (same format version and motion_fingerprint), else
+/// generates and writes them there (an empty path: generate in memory). `note` says which happened.
 /// Always for the full action set ActionSet::nao() (a planar-only set uses its first 12).
 IhmSet load_or_generate_ihms(const std::string& cache_path, std::string* note = nullptr,
                              const IhmGeneratorOptions& options = {});
 
-/// The default cache file: $HUMANAV_IHM_CACHE, else <repo>/bench-results/cache/ihm_v2.bin when
+/// The default cache file: $HUMANAV_IHM_CACHE, else <repo>/bench-results/cache/ihm_v3.bin when
 /// HUMANAV_SOURCE_DIR is set, else empty (no cache).
 std::string default_ihm_cache_path();
 

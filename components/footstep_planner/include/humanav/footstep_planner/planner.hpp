@@ -22,6 +22,10 @@ struct PlannerOptions {
   int angle_bins = 72;              // 5 deg orientation bins
   double flatness = 0.008;          // max - min under a footprint (the engine tips beyond 1 cm)
   double footprint_grow = 0.004;    // m the footprint check looks beyond the sole
+  // ... for the lead and trail of a step-over / onto / down: they follow a T-step whose slip the
+  // lead cannot make up beyond its 22 cm reach, and 4 mm let the lead's heel touch the bar's far
+  // edge (clutter_bar: landings 3-6 mm short, a few degrees turned).
+  double special_footprint_grow = 0.012;
   HeuristicKind heuristic = HeuristicKind::dijkstra;
   double initial_epsilon = 8.0;     // ARA* suboptimality bound of the first search (thesis 5.5.1)
   double time_limit = 5.0;          // s; <= 0: search until epsilon = 1 is done

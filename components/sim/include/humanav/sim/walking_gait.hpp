@@ -31,7 +31,7 @@ struct ActionTiming {
   double torso_height_offset = 0.0;     // torso lower (-) or higher than torso_height at the end (m)
   double air_orientation_weight = 1.0;  // how flat the swing sole must stay in mid air (1: exactly)
   double torso_tilt = 0.0;              // readiness of the torso to lean for reach (LegIkWeights; 0: upright)
-  bool pivot_on_inner_heel = false;     // turn the swing foot about its inner heel corner, not its centre
+  bool pivot_on_inner_edge = false;     // turn the swing foot about its inner edge under the ankle, not its centre
   double arm_spread = 0.0;              // arms out for balance (0..1, see GaitParams::arm_spread_roll)
 };
 
@@ -44,9 +44,13 @@ struct GaitParams {
   // The T-step turns the foot only once it is above the stance foot (its heel swings inward while
   // turning), and crouches: with the torso turned 45 deg over the T, the stance hip would
   // otherwise run out of extension (HipPitch <= 0.484) for a T-foot beside the stance toes.
-  // Pivoting on the inner heel keeps the turning foot off the stance leg.
+  // The pivot is the inner edge under the ankle: it keeps the turning foot off the stance foot, and
+  // the foot swings 11.1 cm ahead of the stance sole for a T-foot at 3 cm (1.1 cm beyond where its
+  // toes started). Pivoting on the inner heel corner, which travels 13 cm forward while the foot
+  // turns, swung it to 12.3 cm, 4.9 cm beyond the landed T-foot: room a bar needs before the
+  // step-over (docs/walking.md).
   ActionTiming t_step{.duration = 1.5, .double_support_fraction = 0.3, .horizontal_hold = 0.3,
-                      .torso_height_offset = -0.03, .pivot_on_inner_heel = true, .arm_spread = 1.0};
+                      .torso_height_offset = -0.03, .pivot_on_inner_edge = true, .arm_spread = 1.0};
   // Special actions lift the foot high from the T posture before moving it; it may tip in the
   // air (toe-off) where a flat sole would leave the ankle's range, and the torso may lean to
   // reach a foot far behind it. Step-over: the foot box (5 mm above the sole) clears a 6 cm bar
