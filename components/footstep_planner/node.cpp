@@ -122,7 +122,7 @@ struct FootstepNode {
     // over 2 cm removes it and keeps the edges of bars and steps.
     terrain = fsp::TerrainMap::from(median_radius > 0 ? humanav::grid::median_filtered(grid, median_radius, 2 * median_radius + 1) : grid);
     if (plan && plan->ok()) {
-      const auto why = checker->check_plan(*terrain, *plan);
+      const auto why = checker->check_plan(planning_map(*terrain), *plan);
       if (!why) return;   // the update does not touch the plan: keep it
       if (!replan_when_invalid) {
         component.log().info("goal {}: the heightmap update invalidates the plan ({}): reported", goal_id, *why);
@@ -192,6 +192,7 @@ struct FootstepNode {
     standing.sole = humanav::geometry::to_pose2(*sole);
     standing.stance = feet.stance();
     pose = fsp::FootstepPlanner::centre_of(standing);
+    stance_z = sole->translation().z();
   }
 
   void replan(const char* trigger) {
@@ -204,21 +205,31 @@ struct FootstepNode {
         y1 > terrain->origin_y + terrain->height * terrain->resolution)
       terrain = fsp::TerrainMap::from(humanav::grid::covering(*terrain, x0, y0, x1, y1));
     Pose2 start = *pose;
+    plan_feet.reset();
     if (const auto refused = planner->standing_problem(*terrain, start)) {
-      const auto shifted = fsp::nearest_standable_centre(*planner, *terrain, start, max_start_shift);
-      if (shifted) {
+      if (stance_z) {
+        component.log().info("goal {}: the map refuses the stance ({}); the ground under the feet is taken where they stand",
+                             goal_id, *refused);
+        plan_feet = StandingFeet{start, *stance_z};
+      } else if (const auto shifted = fsp::nearest_standable_centre(*planner, *terrain, start, max_start_shift)) {
         component.log().info("goal {}: the map refuses the stance ({}); planning from {:.1f} cm beside it", goal_id,
                              *refused, 100 * shifted->distance);
         start = shifted->centre;
       }
     }
-    plan = planner->plan(*terrain, start, *goal);
+    plan = planner->plan(planning_map(*terrain), start, *goal);
     if (!plan->ok()) return publish_failure(goal_id, std::string(fsp::status_name(plan->status)) + ": " + plan->reason);
     component.log().info("goal {} ({}): {} footsteps, {:.1f} s of walking, eps {:.2f}, first after {:.3f} s, {} states",
                          goal_id, trigger, plan->steps().size(), plan->cost, plan->epsilon, plan->first_solution_s,
                          plan->expansions);
     component.set_health(humanav_msg_HEALTH_OK, "plan for goal " + std::to_string(goal_id));
     publish(goal_id, plan->steps(), plan->cost, plan->epsilon, plan->planning_time_s);
+  }
+
+  /// The map a plan is made and checked on: where the plan started with the ground under the
+  /// feet set to where they stood (with_ground_under_feet), that stays so.
+  fsp::TerrainMap planning_map(const fsp::TerrainMap& map) const {
+    return plan_feet ? fsp::with_ground_under_feet(*planner, map, plan_feet->centre, plan_feet->z) : map;
   }
 
   void publish_failure(uint32_t id, const std::string& why) {
@@ -261,6 +272,12 @@ struct FootstepNode {
   std::unique_ptr<fsp::FootstepPlanner> planner, checker;   // checker: planner's checks with check_tolerance
   std::optional<fsp::TerrainMap> terrain;
   std::optional<Pose2> pose, goal;
+  std::optional<double> stance_z;   // the corrected stance sole's height (pose_source: depth_odometry)
+  struct StandingFeet {
+    Pose2 centre;
+    double z;
+  };
+  std::optional<StandingFeet> plan_feet;   // the plan started from feet the map refused
   std::optional<fsp::PlanResult> plan;
   uint32_t goal_id = 0, seq = 0;
   std::string frame;

@@ -58,3 +58,22 @@ TEST(StartPose, NothingWithinTheShiftIsNullopt) {
   EXPECT_FALSE(nearest_standable_centre(planner, map, toes_into_bar(planner, 0.02), 0.005));
   EXPECT_FALSE(nearest_standable_centre(planner, map, {0.62, 0.5, 0.0}, 0.03));   // astride the bar
 }
+
+TEST(StartPose, TheGroundUnderTheFeetIsWhereTheFeetStand) {
+  // The map has the bar's edge a centimetre under the toes; the robot stands there (its soles
+  // measured 2 mm above the floor). Under the feet the map becomes the floor, the rest of the bar
+  // stays, and the plan starts from the stance itself.
+  const FootstepPlanner planner(ActionSet::nao(), ihms());
+  const TerrainMap map = bar_map();
+  const Pose2 stance = toes_into_bar(planner, 0.01);
+  ASSERT_TRUE(planner.standing_problem(map, stance));
+  const TerrainMap fixed = with_ground_under_feet(planner, map, stance, 0.002);
+  EXPECT_FALSE(planner.standing_problem(fixed, stance)) << *planner.standing_problem(fixed, stance);
+  EXPECT_FLOAT_EQ(fixed.height_at(0.603, 0.5 + 0.0475), 0.0f);   // under the left toes
+  EXPECT_FLOAT_EQ(fixed.height_at(0.63, 0.5), 0.06f);            // beyond them: still the bar
+  EXPECT_FLOAT_EQ(fixed.height_at(0.603, 0.5 + 0.11), 0.06f);    // beside the left foot: not touched
+  const auto r = planner.plan(fixed, stance, {0.3, 0.5, 0.0});
+  ASSERT_TRUE(r.ok()) << status_name(r.status) << ": " << r.reason;
+  EXPECT_NEAR(r.transitions.front().from.z, 0.0, 1e-9);
+  EXPECT_NEAR(FootstepPlanner::centre_of(r.transitions.front().from).x, stance.x, 1e-9);
+}

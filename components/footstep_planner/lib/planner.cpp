@@ -80,9 +80,12 @@ std::optional<Pose2> FootstepPlanner::snap_within_limits(const Pose2& stance, Fo
   return std::nullopt;
 }
 
+std::array<Pose2, 2> FootstepPlanner::standing_soles(const Pose2& centre) {
+  return {geometry::compose(centre, {0, -kHalfSeparation, 0}), geometry::compose(centre, {0, kHalfSeparation, 0})};
+}
+
 std::optional<std::string> FootstepPlanner::standing_problem(const TerrainMap& map, const Pose2& centre, double* z) const {
-  const Pose2 right = geometry::compose(centre, {0, -kHalfSeparation, 0});
-  const Pose2 left = geometry::compose(centre, {0, kHalfSeparation, 0});
+  const auto [right, left] = standing_soles(centre);
   const auto r = footprint_support(map, right, limits_, options_.footprint_grow);
   const auto l = footprint_support(map, left, limits_, options_.footprint_grow);
   if (!r.flat(options_.flatness)) return "right footprint not flat (" + fmt_cm(r.top - r.bottom) + " of relief)";

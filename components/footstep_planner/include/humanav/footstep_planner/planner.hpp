@@ -9,6 +9,7 @@
 #include <humanav/footstep_planner/ihm.hpp>
 #include <humanav/footstep_planner/terrain.hpp>
 
+#include <array>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -24,8 +25,9 @@ struct PlannerOptions {
   double footprint_grow = 0.004;    // m the footprint check looks beyond the sole
   // ... for the lead and trail of a step-over / onto / down: they follow a T-step whose slip the
   // lead cannot make up beyond its 22 cm reach, and 4 mm let the lead's heel touch the bar's far
-  // edge (clutter_bar: landings 3-6 mm short, a few degrees turned).
-  double special_footprint_grow = 0.012;
+  // edge (clutter_bar: landings 3-6 mm short, a few degrees turned). 12 mm left no step-over over
+  // the bar where the camera-built map has it 5.6 cm wide (two of five runs).
+  double special_footprint_grow = 0.008;
   HeuristicKind heuristic = HeuristicKind::dijkstra;
   double initial_epsilon = 8.0;     // ARA* suboptimality bound of the first search (thesis 5.5.1)
   double time_limit = 5.0;          // s; <= 0: search until epsilon = 1 is done
@@ -112,6 +114,9 @@ class FootstepPlanner {
   /// Why the robot cannot stand with its centre at `centre` (nullopt: it can); `z` its height.
   std::optional<std::string> standing_problem(const TerrainMap& map, const Pose2& centre, double* z = nullptr) const;
   static Pose2 centre_of(const FootState& s);
+  /// The right and left soles of the robot standing with its centre at `centre` (5.3.1).
+  static std::array<Pose2, 2> standing_soles(const Pose2& centre);
+  const EngineLimits& limits() const { return limits_; }
 
  private:
   struct Tables;   // per heading bin: cos / sin and the snapped landings of every action (planner.cpp)
