@@ -227,9 +227,11 @@ struct FootstepNode {
   }
 
   /// The map a plan is made and checked on: where the plan started with the ground under the
-  /// feet set to where they stood (with_ground_under_feet), that stays so.
-  fsp::TerrainMap planning_map(const fsp::TerrainMap& map) const {
-    return plan_feet ? fsp::with_ground_under_feet(*planner, map, plan_feet->centre, plan_feet->z) : map;
+  /// feet set to where they stood (with_ground_under_feet), that stays so; else `map` itself.
+  const fsp::TerrainMap& planning_map(const fsp::TerrainMap& map) {
+    if (!plan_feet) return map;
+    ground_under_feet = fsp::with_ground_under_feet(*planner, map, plan_feet->centre, plan_feet->z);
+    return *ground_under_feet;
   }
 
   void publish_failure(uint32_t id, const std::string& why) {
@@ -278,6 +280,7 @@ struct FootstepNode {
     double z;
   };
   std::optional<StandingFeet> plan_feet;   // the plan started from feet the map refused
+  std::optional<fsp::TerrainMap> ground_under_feet;   // planning_map's result while plan_feet is set
   std::optional<fsp::PlanResult> plan;
   uint32_t goal_id = 0, seq = 0;
   std::string frame;

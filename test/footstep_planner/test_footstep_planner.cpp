@@ -542,11 +542,18 @@ TerrainMap noisy_ground(double sx, double sy, uint32_t seed) {
   return m;
 }
 
-/// Sets the cells of an axis-aligned box to `z` (NaN: unknown).
-void set_box(TerrainMap& m, double x0, double y0, double x1, double y1, float z) {
-  for (int iy = std::max(0, m.cell_y(y0)); iy <= std::min(m.height - 1, m.cell_y(y1 - 1e-9)); ++iy)
-    for (int ix = std::max(0, m.cell_x(x0)); ix <= std::min(m.width - 1, m.cell_x(x1 - 1e-9)); ++ix) m.at(ix, iy) = z;
-}
+/// A lane along x from start (0.4, 0.6) to goal (1.6, 0.6) with a bar across it: the walk-and-jump
+/// heuristic's value at the start.
+class WalkAndJumpAcrossALane : public ::testing::Test {
+ protected:
+  double from_start(const TerrainMap& m) const {
+    return DijkstraHeuristic(m, goal.x, goal.y, tol, params).distance(start.x, start.y);
+  }
+  const FootstepPlanner planner{ActionSet::nao(), ihms(), PlannerOptions{}};
+  const HeuristicParams& params = planner.heuristic_params();
+  const double tol = 0.05;
+  const Pose2 start{0.4, 0.6, 0}, goal{1.6, 0.6, 0};
+};
 
 }  // namespace
 
@@ -555,50 +562,37 @@ void set_box(TerrainMap& m, double x0, double y0, double x1, double y1, float z)
 // step-over clears ~5 cm: the walk-and-jump heuristic must not jump it (it did, and ARA* filled
 // the 2 m in front of it until the 5 s limit), while a 4 cm bar stays one jump. (The body-aware
 // variant keeps its own graph: combined with this one it closed the 0.30 m passage.)
-TEST(Heuristic, WalkAndJumpDijkstraJumpsOnlyBarsAStepOverClears) {
-  const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
-  const auto& params = planner.heuristic_params();
-  const double tol = 0.05;
-  const Pose2 start{0.4, 0.6, 0}, goal{1.6, 0.6, 0};
+TEST_F(WalkAndJumpAcrossALane, JumpsOnlyBarsAStepOverClears) {
   // the bar from x 0.976, as the mapped one (0.776-0.856 in the course's odometry frame): the
   // heuristic's 2 cm cells see its width only to a cell, and an 8 cm bar this placed covers five
   auto course = [](double bar_width) {
     TerrainMap m = noisy_ground(2.0, 2.2, 7);
-    set_box(m, 0.976, 0.0, 0.976 + bar_width, 1.8, 0.06f);
-    set_box(m, 0.9, 1.8, 1.1, 2.2, std::numeric_limits<float>::quiet_NaN());   // the bar's end: not seen
+    m.fill_box(0.976, 0.0, 0.976 + bar_width, 1.8, 0.06f);
+    m.fill_box(0.9, 1.8, 1.1, 2.2, std::numeric_limits<float>::quiet_NaN());   // the bar's end: not seen
     return m;
   };
   const double straight = goal.x - start.x - tol;
   const double round = 2 * std::hypot(0.6, 1.4) - tol;   // past the bar's (unknown) end at y 1.8-2.2
-  const TerrainMap wide = course(0.08), narrow = course(0.04);
-  const DijkstraHeuristic h_wide(wide, goal.x, goal.y, tol, params);
-  const DijkstraHeuristic h_narrow(narrow, goal.x, goal.y, tol, params);
-  EXPECT_GT(h_wide.distance(start.x, start.y), round - 0.15);
-  EXPECT_LT(h_narrow.distance(start.x, start.y), straight + params.level_change_cost + 0.1);
-  EXPECT_GT(h_narrow.distance(start.x, start.y), straight + params.level_change_cost - 0.1);
+  EXPECT_GT(from_start(course(0.08)), round - 0.15);
+  const double narrow = from_start(course(0.04));
+  EXPECT_LT(narrow, straight + params.level_change_cost + 0.1);
+  EXPECT_GT(narrow, straight + params.level_change_cost - 0.1);
 }
 
 // A bar across a lane 0.30 m wide between tall blocks: a step-over faces along its move and
 // sweeps the arms ~0.18 m beside the robot (above 17 cm) in the T posture and after landing, so
 // the lane is no jump and the heuristic takes the way round; with the blocks 0.6 m apart it is one.
-TEST(Heuristic, WalkAndJumpDijkstraJumpsNoBarWhereTheArmsHitBlocks) {
-  const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
-  const auto& params = planner.heuristic_params();
-  const double tol = 0.05;
-  const Pose2 start{0.4, 0.6, 0}, goal{1.6, 0.6, 0};
+TEST_F(WalkAndJumpAcrossALane, JumpsNoBarWhereTheArmsHitBlocks) {
   auto gate = [](double width) {
     TerrainMap m = noisy_ground(2.0, 2.2, 11);
-    set_box(m, 0.98, 0.0, 1.02, 1.8, 0.05f);                        // the bar
-    set_box(m, 0.6, 0.0, 1.4, 0.6 - 0.5 * width, 0.30f);            // blocks along it, both sides
-    set_box(m, 0.6, 0.6 + 0.5 * width, 1.4, 1.8, 0.30f);
+    m.fill_box(0.98, 0.0, 1.02, 1.8, 0.05f);                        // the bar
+    m.fill_box(0.6, 0.0, 1.4, 0.6 - 0.5 * width, 0.30f);            // blocks along it, both sides
+    m.fill_box(0.6, 0.6 + 0.5 * width, 1.4, 1.8, 0.30f);
     return m;
   };
   const double straight = goal.x - start.x - tol;
-  const TerrainMap narrow = gate(0.30), wide = gate(0.60);
-  const DijkstraHeuristic h_narrow(narrow, goal.x, goal.y, tol, params);
-  const DijkstraHeuristic h_wide(wide, goal.x, goal.y, tol, params);
-  EXPECT_LT(h_wide.distance(start.x, start.y), straight + params.level_change_cost + 0.1);
-  EXPECT_GT(h_narrow.distance(start.x, start.y), 2 * std::hypot(0.6, 1.2) - tol - 0.15);
+  EXPECT_LT(from_start(gate(0.60)), straight + params.level_change_cost + 0.1);
+  EXPECT_GT(from_start(gate(0.30)), 2 * std::hypot(0.6, 1.2) - tol - 0.15);
 }
 
 // Map 6 problem 0 of the benchmark (seed 1) in small: a platform whose only way down towards the
@@ -609,9 +603,9 @@ TEST(Heuristic, WalkAndJumpDijkstraCarriesNoCostAcrossWhereTheRobotDoesNotFit) {
   const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
   const auto& params = planner.heuristic_params();
   TerrainMap m = noisy_ground(1.6, 2.0, 3);
-  set_box(m, 0.6, 0.0, 1.1, 0.55, 0.058f);     // the platform, at the map's edge
-  set_box(m, 0.79, 0.19, 1.07, 0.40, 0.28f);   // the block on it: 15 cm strips beside it
-  set_box(m, 0.55, 0.55, 1.15, 1.5, 0.30f);    // a wall from the platform: the way round is long
+  m.fill_box(0.6, 0.0, 1.1, 0.55, 0.058f);     // the platform, at the map's edge
+  m.fill_box(0.79, 0.19, 1.07, 0.40, 0.28f);   // the block on it: 15 cm strips beside it
+  m.fill_box(0.55, 0.55, 1.15, 1.5, 0.30f);    // a wall from the platform: the way round is long
   const DijkstraHeuristic h(m, 1.35, 0.25, 0.05, params);
   for (double y : {0.15, 0.3, 0.45}) {
     const double walk = h.distance(0.45, y), edge = h.distance(0.56, y);
