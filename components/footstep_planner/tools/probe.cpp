@@ -1,4 +1,6 @@
-// Probe: prints the step-over transition from a T posture and why it fails over a bar.
+// Probe: prints the step-over transition from a T posture and why it fails over a bar, and the
+// stance positions before a bar of width argv[1] from which a T-step and a step-over pass.
+// Usage: humanav_fsp_probe [width height limit heuristic platform_height first_only special_grow]
 #include <humanav/footstep_planner/ihm_generator.hpp>
 #include <humanav/footstep_planner/planner.hpp>
 
@@ -17,7 +19,9 @@ int main(int argc, char** argv) {
       std::cout << "ihm " << key.action << " " << context_name(key.context) << " x in [" << x0 << "," << x0 + 0.02 << "]: lowest " << lo << "\n";
     }
   }
-  const FootstepPlanner planner(ActionSet::nao(), ihms, PlannerOptions{});
+  PlannerOptions probe_options;   // argv[7]: special_footprint_grow (m) for the T-step + step-over windows below
+  if (argc > 7) probe_options.special_footprint_grow = atof(argv[7]);
+  const FootstepPlanner planner(ActionSet::nao(), ihms, probe_options);
   TerrainMap map = TerrainMap::flat(2.0, 1.6, 0.004);
   const double bar_x = argc > 1 ? atof(argv[1]) : 1.15, bar_h = argc > 2 ? atof(argv[2]) : 0.06;
   map.fill_box(bar_x - 0.015, 0, bar_x + 0.015, 1.6, bar_h);
