@@ -12,6 +12,7 @@
 //      and reports it in the component's health; the planner stays available.
 #include <humanav/footstep_planner/ihm_generator.hpp>
 #include <humanav/footstep_planner/planner.hpp>
+#include <humanav/footstep_planner/problem_dump.hpp>
 #include <humanav/footstep_planner/start_pose.hpp>
 #include <humanav/msg/eigen.hpp>
 #include <humanav/msg/heightmap.hpp>
@@ -71,6 +72,8 @@ struct FootstepNode {
                                                 "m a refused stance may move to where the map lets the robot stand (the pose error)")),
         median_radius(c.params().get_in_range("median_radius", 2, 0, 5,
                                               "cells: the heightmap is median-filtered over (2r+1)^2 before planning (0: off)")),
+        failure_dump_dir(c.params().get("failure_dump_dir", std::string(),
+                                        "directory a failed plan's map and problem are written to (empty: off)")),
         replan_when_invalid(c.params().get_choice("on_invalid_plan", "replan", {"replan", "report"},
                                                   "a heightmap update invalidates the plan: plan again, or publish an empty plan") == "replan"),
         heightmap(c.participant(), topics::map_heightmap),
@@ -82,7 +85,8 @@ struct FootstepNode {
     fsp::ActionSet::Options actions;
     // The controller takes |height| <= 5 mm as level (sim::ControllerLimits::height_tolerance:
     // map noise); a heightmap built on the robot is that noisy behind edges.
-    actions.level_tolerance = c.params().get_in_range("level_tolerance", 0.005, 0.0, 0.02, "m of height difference a level step accepts");
+    actions.level_tolerance = level_tolerance =
+        c.params().get_in_range("level_tolerance", 0.005, 0.0, 0.02, "m of height difference a level step accepts");
     planner = std::make_unique<fsp::FootstepPlanner>(fsp::ActionSet::nao(actions), ihms, options);
     // Hysteresis: a plan found on one map is kept unless a newer map makes one of its footprints
     // check_tolerance less flat than the planner allows. Each map update moves a footprint's relief by a millimetre or two
@@ -218,7 +222,11 @@ struct FootstepNode {
       }
     }
     plan = planner->plan(planning_map(*terrain), start, *goal);
-    if (!plan->ok()) return publish_failure(goal_id, std::string(fsp::status_name(plan->status)) + ": " + plan->reason);
+    if (!plan->ok()) {
+      const std::string why = std::string(fsp::status_name(plan->status)) + ": " + plan->reason;
+      write_down_failure(start, why);
+      return publish_failure(goal_id, why);
+    }
     component.log().info("goal {} ({}): {} footsteps, {:.1f} s of walking, eps {:.2f}, first after {:.3f} s, {} states",
                          goal_id, trigger, plan->steps().size(), plan->cost, plan->epsilon, plan->first_solution_s,
                          plan->expansions);
@@ -232,6 +240,18 @@ struct FootstepNode {
     if (!plan_feet) return map;
     ground_under_feet = fsp::with_ground_under_feet(*planner, map, plan_feet->centre, plan_feet->z);
     return *ground_under_feet;
+  }
+
+  /// The failed problem as files for humanav_fsp_plan_on_dump (`failure_dump_dir`; empty: off).
+  void write_down_failure(const Pose2& start, const std::string& why) {
+    if (failure_dump_dir.empty()) return;
+    fsp::PlanningProblem problem{start, *goal, planner->options(), level_tolerance, why};
+    const std::string base = failure_dump_dir + "/footstep_goal_" + std::to_string(goal_id);
+    std::string error;
+    if (fsp::write_problem(base, planning_map(*terrain), problem, &error))
+      component.log().info("goal {}: the problem is in {}_problem.txt (humanav_fsp_plan_on_dump replays it)", goal_id, base);
+    else
+      component.log().warn("goal {}: cannot write the failed problem down: {}", goal_id, error);
   }
 
   void publish_failure(uint32_t id, const std::string& why) {
@@ -269,7 +289,9 @@ struct FootstepNode {
   std::string ihm_cache;
   double max_start_shift = 0.03;
   int median_radius = 2;
+  std::string failure_dump_dir;
   bool replan_when_invalid = true;
+  double level_tolerance = 0.005;
   fsp::IhmSet ihms;
   std::unique_ptr<fsp::FootstepPlanner> planner, checker;   // checker: planner's checks with check_tolerance
   std::optional<fsp::TerrainMap> terrain;

@@ -10,6 +10,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
 using namespace std::chrono_literals;
 namespace contract = humanav::contract;
@@ -54,7 +57,9 @@ TEST(FootstepPlannerContract, PlansOverABarAndSurvivesBadInput) {
   auto maps = bus.writer(topics::map_heightmap);
   auto goals = bus.writer(topics::plan_footstep_goal);
   auto poses = bus.writer(topics::localization_pose);
-  contract::ComponentUnderTest node("footstep_planner", domain, "time_limit: 1.0\n");
+  const std::string dump_dir = ::testing::TempDir() + "fsp_failures_" + std::to_string(domain);
+  std::filesystem::create_directories(dump_dir);
+  contract::ComponentUnderTest node("footstep_planner", domain, "time_limit: 1.0\nfailure_dump_dir: " + dump_dir + "\n");
   ASSERT_TRUE(node.wait_for_log("inverse heightmaps", 120s)) << node.output_text();
   ASSERT_TRUE(goals.wait_for_readers(1, 10s) && maps.wait_for_readers(1, 10s) && poses.wait_for_readers(1, 10s));
 
@@ -85,7 +90,7 @@ TEST(FootstepPlannerContract, PlansOverABarAndSurvivesBadInput) {
   EXPECT_EQ(empty->data->steps._length, 0u);
   EXPECT_TRUE(node.wait_for_log("goal rejected", 5s)) << node.output_text();
 
-  // a goal on top of a 20 cm block nothing leads to: failure with the reason
+  // a goal behind a 20 cm wall nothing crosses: failure with the reason
   auto tall = heightmap_with_bar(0.20f);
   maps.write(*tall);
   goals.write(*goal(9, 1.05, 0.5));
@@ -93,6 +98,16 @@ TEST(FootstepPlannerContract, PlansOverABarAndSurvivesBadInput) {
   ASSERT_TRUE(unreachable) << node.output_text();
   EXPECT_EQ(unreachable->data->steps._length, 0u);
   EXPECT_TRUE(node.wait_for_log("unreachable", 5s)) << node.output_text();
+  // ... written down for humanav_fsp_plan_on_dump: the map it planned on and the problem
+  EXPECT_TRUE(node.wait_for_log("footstep_goal_9_problem.txt", 5s)) << node.output_text();
+  const auto dumped = humanav::grid::read_height_dump(dump_dir + "/footstep_goal_9_map.bin");
+  ASSERT_TRUE(dumped);
+  EXPECT_NEAR(*dumped->height_at(0.7, 0.5), 0.20, 1e-6);   // the bar
+  EXPECT_NEAR(*dumped->height_at(1.05, 0.5), 0.0, 1e-6);
+  std::ifstream problem(dump_dir + "/footstep_goal_9_problem.txt");
+  const std::string text((std::istreambuf_iterator<char>(problem)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("goal 1.05 0.5 0"), std::string::npos) << text;
+  EXPECT_NE(text.find("time_limit 1\n"), std::string::npos) << text;
 
   // a heightmap of the wrong size is dropped with a log line
   auto broken = heightmap_with_bar(0.05f);

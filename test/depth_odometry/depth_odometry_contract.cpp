@@ -26,6 +26,7 @@ using humanav::geometry::Pose3;
 namespace {
 
 struct Feed {
+  explicit Feed(contract::Bus& b) : bus(b) {}
   contract::Bus& bus;
   humanav::dds::Writer<humanav_msg_Odometry> odometry = bus.writer(topics::odometry);
   humanav::dds::Writer<humanav_msg_JointState> joints = bus.writer(topics::joints_state);

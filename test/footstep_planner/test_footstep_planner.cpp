@@ -1,5 +1,6 @@
 #include <humanav/footstep_planner/ihm_generator.hpp>
 #include <humanav/footstep_planner/planner.hpp>
+#include <humanav/footstep_planner/problem_dump.hpp>
 #include <humanav/sim/walking_limits.hpp>
 
 #include "world_heightmap.hpp"
@@ -8,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <random>
 
@@ -512,6 +514,56 @@ TEST(Heuristic, BodyAwareDijkstraBlocksFacingForwardInTheNarrowPassage) {
   EXPECT_GE(h.distance(4.3, 1.0, 0.0), h.distance(4.3, 1.0, M_PI / 2) - 1e-9);
 }
 
+TEST(Heuristic, TPostureStatesAreRatedOnTheBodyAwareGraph) {
+  const TerrainMap map = worlds::clutter_passage_map_narrowed(0.22);
+  const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
+  const PlannerOptions o;
+  const DijkstraHeuristic h(map, 5.1, 1.0, o.goal_position_tolerance, planner.heuristic_params(), o.dijkstra_cell,
+                            &planner.body_core(), o.heuristic_heading_bins);
+  for (const double x : {4.2, 4.3, 4.55}) {
+    double least = std::numeric_limits<double>::infinity();
+    for (int bin = 0; bin < o.heuristic_heading_bins; ++bin)
+      least = std::min(least, h.distance(x, 1.0, -M_PI + (bin + 0.5) * 2 * M_PI / o.heuristic_heading_bins));
+    EXPECT_DOUBLE_EQ(h.distance_any_heading(x, 1.0), least) << "x " << x;
+  }
+}
+
+TEST(Heuristic, WhereTheBodyFitsEverywhereEveryHeadingGetsTheWalkAndJumpValue) {
+  const TerrainMap map = worlds::world_heightmap("clutter_course", 1.5, 0.5, 4.2, 1.5, 0.004);   // the steps
+  const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
+  const PlannerOptions o;
+  const DijkstraHeuristic plain(map, 4.0, 1.0, o.goal_position_tolerance, planner.heuristic_params(), o.dijkstra_cell);
+  const DijkstraHeuristic body(map, 4.0, 1.0, o.goal_position_tolerance, planner.heuristic_params(), o.dijkstra_cell,
+                               &planner.body_core(), o.heuristic_heading_bins);
+  EXPECT_EQ(body.blocked_headings(), 0u);
+  for (const double x : {1.7, 2.15, 2.8, 3.5}) {
+    ASSERT_TRUE(std::isfinite(plain.distance(x, 1.0))) << "x " << x;
+    for (const double theta : {0.0, M_PI / 2, 2.0})
+      EXPECT_DOUBLE_EQ(body.distance(x, 1.0, theta), plain.distance(x, 1.0)) << "x " << x << " heading " << theta;
+    EXPECT_DOUBLE_EQ(body.distance_any_heading(x, 1.0), plain.distance(x, 1.0)) << "x " << x;
+  }
+}
+
+TEST(Planner, ClimbsTheClutterCourseStepsUpAndDownWithTheBodyAwareHeuristic) {
+  const TerrainMap map = worlds::world_heightmap("clutter_course", 1.4, 0.5, 4.2, 1.5, 0.004);
+  PlannerOptions o;
+  o.body_aware_heuristic = true;   // deploy/manifests/clutter_sim.yaml
+  o.time_limit = 30;               // generous: a test, not a benchmark
+  o.cpu_time_limit = true;
+  o.stop_after_first = true;
+  const FootstepPlanner planner(ActionSet::nao(), ihms(), o);
+  const auto r = planner.plan(map, {1.7, 1.0, 0}, {4.0, 1.0, 0});
+  ASSERT_TRUE(r.ok()) << r.reason;
+  int onto = 0, down = 0;
+  for (const auto& t : r.transitions) {
+    onto += planner.actions()[t.action].kind == ActionKind::onto;
+    down += planner.actions()[t.action].kind == ActionKind::down;
+  }
+  EXPECT_EQ(onto, 2);
+  EXPECT_EQ(down, 2);
+  EXPECT_FALSE(planner.check_plan(map, r).has_value());
+}
+
 TEST(Planner, TurnsSidewaysThroughTheClutterCoursePassage) {
   const TerrainMap map = worlds::clutter_passage_map(0.30);   // the world's own slot
   PlannerOptions o;
@@ -612,4 +664,41 @@ TEST(Heuristic, WalkAndJumpDijkstraCarriesNoCostAcrossWhereTheRobotDoesNotFit) {
     ASSERT_TRUE(std::isfinite(walk) && std::isfinite(edge));
     EXPECT_GT(edge, walk - 0.2) << "at y " << y;
   }
+}
+
+TEST(ProblemDump, AFailedProblemReadsBackWithItsOptions) {
+  TerrainMap map = TerrainMap::flat(0.4, 0.3, 0.004, -0.1, 0.2);
+  map.fill_box(0.1, 0.2, 0.14, 0.5, 0.05f);
+  PlanningProblem problem;
+  problem.start = {0.0, 0.3, 0.5};
+  problem.goal = {0.25, 0.35, -1.0};
+  problem.options.time_limit = 5;
+  problem.options.body_aware_heuristic = true;
+  problem.options.special_footprint_grow = 0.012;
+  problem.options.goal_yaw_tolerance = 0.2;
+  problem.level_tolerance = 0.005;
+  problem.outcome = "timeout: no plan within 5 s";
+  const std::string base = ::testing::TempDir() + "fsp_problem";
+  ASSERT_TRUE(write_problem(base, map, problem));
+  const auto back = read_problem(base + "_problem.txt");
+  ASSERT_TRUE(back);
+  EXPECT_NEAR(back->start.theta, 0.5, 1e-9);
+  EXPECT_NEAR(back->goal.x, 0.25, 1e-9);
+  EXPECT_NEAR(back->goal.theta, -1.0, 1e-9);
+  EXPECT_DOUBLE_EQ(back->options.time_limit, 5);
+  EXPECT_TRUE(back->options.body_aware_heuristic);
+  EXPECT_NEAR(back->options.special_footprint_grow, 0.012, 1e-12);
+  EXPECT_NEAR(back->options.goal_yaw_tolerance, 0.2, 1e-9);
+  EXPECT_NEAR(back->level_tolerance, 0.005, 1e-12);
+  const auto grid = humanav::grid::read_height_dump(base + "_map.bin");
+  ASSERT_TRUE(grid);
+  EXPECT_FLOAT_EQ(*grid->height_at(0.12, 0.3), 0.05f);
+
+  std::ofstream(base + "_bad.txt") << "start 0 0 0\ngoal 1 1 0\nflatnes 0.01\n";
+  std::string why;
+  EXPECT_FALSE(read_problem(base + "_bad.txt", &why));
+  EXPECT_NE(why.find("unknown key 'flatnes'"), std::string::npos) << why;
+  std::ofstream(base + "_bad.txt") << "start 0 0 0\n";
+  EXPECT_FALSE(read_problem(base + "_bad.txt", &why));
+  EXPECT_NE(why.find("needs a start and a goal"), std::string::npos) << why;
 }

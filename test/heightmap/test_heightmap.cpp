@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 namespace {
 
 namespace hm = humanav::heightmap;
@@ -277,4 +279,31 @@ TEST(HeightGridCovering, GrowsWithUnknownCellsOnTheSameLattice) {
   EXPECT_FLOAT_EQ(*c.height_at(0.035, 0.045), 0.02f);   // the same cell, moved by 5 columns
   EXPECT_FALSE(c.height_at(0.25, 0.05));
   EXPECT_EQ(humanav::grid::covering(g, 0.01, 0.01, 0.05, 0.05).width, 10);   // inside: unchanged
+}
+
+TEST(HeightGridDump, RoundTripsHeightsAndRefusesATruncatedFile) {
+  auto g = humanav::grid::HeightGrid::unknown(0.004, -0.5, 1.25, 7, 3);
+  g.heights[g.index(2, 1)] = 0.05f;
+  g.heights[g.index(6, 2)] = -0.0125f;
+  const std::string path = ::testing::TempDir() + "height_dump.bin";
+  ASSERT_TRUE(humanav::grid::write_height_dump(path, g));
+  const auto back = humanav::grid::read_height_dump(path);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->width, 7);
+  EXPECT_EQ(back->height, 3);
+  EXPECT_DOUBLE_EQ(back->resolution, 0.004);
+  EXPECT_DOUBLE_EQ(back->origin_x, -0.5);
+  EXPECT_DOUBLE_EQ(back->origin_y, 1.25);
+  EXPECT_FLOAT_EQ(*back->height_at(-0.5 + 2.5 * 0.004, 1.25 + 1.5 * 0.004), 0.05f);
+  EXPECT_FLOAT_EQ(*back->height_at(-0.5 + 6.5 * 0.004, 1.25 + 2.5 * 0.004), -0.0125f);
+  EXPECT_FALSE(back->height_at(-0.5 + 0.5 * 0.004, 1.25 + 0.5 * 0.004));
+  EXPECT_EQ(back->variances.size(), back->cells());
+
+  std::ofstream(path, std::ios::binary) << "7 3 0.004 -0.5 1.25\n" << "short";
+  std::string why;
+  EXPECT_FALSE(humanav::grid::read_height_dump(path, &why));
+  EXPECT_NE(why.find("fewer heights"), std::string::npos) << why;
+  std::ofstream(path) << "not a dump\n";
+  EXPECT_FALSE(humanav::grid::read_height_dump(path, &why));
+  EXPECT_NE(why.find("not a heightmap dump"), std::string::npos) << why;
 }

@@ -15,6 +15,7 @@
 #include <humanav/dds/writer.hpp>
 #include <humanav/geometry/se3.hpp>
 #include <humanav/grid/grid2d.hpp>
+#include <humanav/grid/height_grid.hpp>
 #include <humanav/msg/eigen.hpp>
 #include <humanav/msg/grid.hpp>
 #include <humanav/msg/heightmap.hpp>
@@ -550,6 +551,8 @@ int main(int argc, char** argv) {
   sim["scene"] = scene_file.string();
   sim["seed"] = seed;
   sim["real_time_factor"] = real_time_factor;
+  if (scenario.clutter)   // a failed footstep plan can be replayed with humanav_fsp_plan_on_dump
+    component(manifest, "footstep_planner")["params"]["failure_dump_dir"] = fs::absolute(out).string();
   if (!scenario.clutter) {
     auto loc = component(manifest, "localization")["params"];
     loc["seed"] = seed;
@@ -649,12 +652,8 @@ int main(int argc, char** argv) {
   const std::string title = name + ": " + std::to_string(r.goals_reached) + "/" + std::to_string(scenario.goals.size()) +
                             " goals, error mean " + fmt(mean) + " max " + fmt(max) + " m, collisions " + std::to_string(collisions) +
                             ", falls " + std::to_string(falls);
-  if (const char* dump = std::getenv("HUMANAV_DUMP_HEIGHTMAP"); dump && runner.heights().width > 0) {   // debugging
-    std::ofstream f(dump, std::ios::binary);
-    const auto& g = runner.heights();
-    f << g.width << " " << g.height << " " << g.resolution << " " << g.origin_x << " " << g.origin_y << "\n";
-    f.write(reinterpret_cast<const char*>(g.heights.data()), static_cast<std::streamsize>(g.heights.size() * sizeof(float)));
-  }
+  if (const char* dump = std::getenv("HUMANAV_DUMP_HEIGHTMAP"); dump && runner.heights().width > 0)   // the final map
+    humanav::grid::write_height_dump(dump, runner.heights());
   if (scenario.clutter && runner.odom_anchor())
     write_clutter_plot((out / (name + ".png")).string(), runner.heights(), *runner.odom_anchor(), r, scenario, title);
   else

@@ -1,6 +1,7 @@
 #include <humanav/grid/height_grid.hpp>
 
 #include <algorithm>
+#include <fstream>
 
 namespace humanav::grid {
 
@@ -41,6 +42,36 @@ HeightGrid covering(const HeightGrid& g, double xmin, double ymin, double xmax, 
   }
   if (g.variances.size() != g.cells()) out.variances.clear();
   return out;
+}
+
+bool write_height_dump(const std::string& path, const HeightGrid& g, std::string* error) {
+  std::ofstream f(path, std::ios::binary);
+  f.precision(std::numeric_limits<double>::max_digits10);
+  f << g.width << " " << g.height << " " << g.resolution << " " << g.origin_x << " " << g.origin_y << "\n";
+  f.write(reinterpret_cast<const char*>(g.heights.data()), static_cast<std::streamsize>(g.heights.size() * sizeof(float)));
+  if (!f && error) *error = "cannot write " + path;
+  return static_cast<bool>(f);
+}
+
+std::optional<HeightGrid> read_height_dump(const std::string& path, std::string* error) {
+  const auto fail = [&](const std::string& why) -> std::optional<HeightGrid> {
+    if (error) *error = path + ": " + why;
+    return std::nullopt;
+  };
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return fail("cannot open");
+  HeightGrid g;
+  if (!(f >> g.width >> g.height >> g.resolution >> g.origin_x >> g.origin_y) || g.width <= 0 || g.height <= 0 ||
+      !(g.resolution > 0) || g.cells() > (size_t{1} << 28))
+    return fail("not a heightmap dump (header \"width height resolution origin_x origin_y\")");
+  f.get();   // the header's newline
+  g.heights.assign(g.cells(), HeightGrid::kUnknown);
+  f.read(reinterpret_cast<char*>(g.heights.data()), static_cast<std::streamsize>(g.heights.size() * sizeof(float)));
+  if (!f) return fail("fewer heights than width * height");
+  g.variances.assign(g.cells(), HeightGrid::kUnknown);
+  for (size_t i = 0; i < g.cells(); ++i)
+    if (g.known(i)) g.variances[i] = 0.0f;   // not dumped
+  return g;
 }
 
 }  // namespace humanav::grid

@@ -445,7 +445,13 @@ DijkstraHeuristic::DijkstraHeuristic(const TerrainMap& map, double goal_x, doubl
   if (core && !core->empty() && heading_bins > 0 && heading_bins <= 64) {
     bins_ = heading_bins;
     compute_blocked(map, top, *core, goal_x, goal_y, tolerance);
-    search_intervals(top, params, goal_x, goal_y, tolerance);
+    // Where the body fits at every heading, the (cell, heading) graph is the thesis' 2D graph:
+    // the walk-and-jump value is then the better informed one (clutter_steps: first plan after
+    // 0.07 s instead of 0.9 s on the same map).
+    if (blocked_count_ == 0)
+      bins_ = 0;
+    else
+      search_intervals(top, params, goal_x, goal_y, tolerance);
   }
 }
 
@@ -680,6 +686,16 @@ double DijkstraHeuristic::distance(double x, double y, double theta) const {
     // out at 5 s (reached with 0 collisions on seeds 1 and 2 without it).
     if (intervals_[k].bins >> bin & 1) return std::max(0.0, intervals_[k].cost - 0.71 * cell_);
   return std::numeric_limits<double>::infinity();   // the body does not fit: a dead end
+}
+
+double DijkstraHeuristic::distance_any_heading(double x, double y) const {
+  if (bins_ == 0) return distance(x, y);
+  const int cx = static_cast<int>(std::floor((x - origin_x_) / cell_)), cy = static_cast<int>(std::floor((y - origin_y_) / cell_));
+  if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) return std::numeric_limits<double>::infinity();
+  const size_t i = static_cast<size_t>(cy) * nx_ + cx;
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = first_interval_[i]; k < first_interval_[i + 1]; ++k) best = std::min<double>(best, intervals_[k].cost);
+  return std::max(0.0, best - 0.71 * cell_);
 }
 
 }  // namespace humanav::footstep_planner

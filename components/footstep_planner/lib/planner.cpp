@@ -487,7 +487,11 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
     // the body core applies to states that take planar / T steps, not to the T posture
     if (options_.heuristic == HeuristicKind::euclidean) return std::max(0.0, std::hypot(c.x - goal.x, c.y - goal.y) - tol) / heuristic_.v_max;
     // a T posture is followed by a special action, the slowest kind (6-8 s)
-    if (n.state.context == Context::t_posture) return std::max(dijkstra.distance(c.x, c.y) / heuristic_.v_max, heuristic_.special_time);
+    // (on the body-aware graph too: rated on the walk-and-jump graph while the others were on the
+    // thesis' edges, every T posture looked 0.8 m farther in front of the steps, and the search
+    // walked round through unknown cells until it timed out)
+    if (n.state.context == Context::t_posture)
+      return std::max(dijkstra.distance_any_heading(c.x, c.y) / heuristic_.v_max, heuristic_.special_time);
     // the way there, or the turn to the goal's heading when that takes longer (near the goal,
     // where the distance says nothing: without it the search expands every heading there)
     const double turn = options_.goal_heading_heuristic ? turn_time(c.theta, goal.theta, options_.goal_yaw_tolerance, heuristic_) : 0.0;

@@ -1,2 +1,3 @@
 humanav_executable(humanav_fsp_probe SOURCES probe.cpp DEPS humanav_footstep_ihm)
 humanav_executable(humanav_fsp_generate_ihms SOURCES generate_ihms.cpp DEPS humanav_footstep_ihm)
+humanav_executable(humanav_fsp_plan_on_dump SOURCES plan_on_dump.cpp DEPS humanav_footstep_ihm)

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace humanav::grid {
@@ -63,5 +64,14 @@ HeightGrid median_filtered(const HeightGrid& g, int radius, int min_known);
 /// `g` on the same lattice, grown with unknown cells to cover [xmin, xmax] x [ymin, ymax] (a
 /// planner treats unknown cells as free, thesis 5.5: a goal beyond what was seen is plannable).
 HeightGrid covering(const HeightGrid& g, double xmin, double ymin, double xmax, double ymax);
+
+/// A heightmap dump for replaying a planning problem offline (footstep_planner's
+/// `failure_dump_dir`, humanav_fsp_plan_on_dump): a text line "width height resolution origin_x
+/// origin_y" and the width * height float32 heights (native byte order), row-major, NaN unknown.
+/// No variances.
+/// Returns false (and `error`) when the file cannot be written.
+bool write_height_dump(const std::string& path, const HeightGrid& g, std::string* error = nullptr);
+/// The heights of a dump (variance 0 where known); nullopt and `error` when it is unreadable or short.
+std::optional<HeightGrid> read_height_dump(const std::string& path, std::string* error = nullptr);
 
 }  // namespace humanav::grid

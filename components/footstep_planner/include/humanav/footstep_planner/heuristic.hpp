@@ -99,6 +99,7 @@ struct BodyCore {
 /// passable headings of a cell form intervals and the search runs over (cell, interval) nodes. A
 /// narrow passage the arms do not fit through facing forward is then passable only sideways, and
 /// states facing forward in front of it are rated by the way round through a place to turn.
+/// When the core is blocked nowhere, the 2D value serves every heading.
 class DijkstraHeuristic {
  public:
   DijkstraHeuristic(const TerrainMap& map, double goal_x, double goal_y, double goal_tolerance,
@@ -110,6 +111,9 @@ class DijkstraHeuristic {
   /// The same for the robot centre at heading theta (body core); +inf when the body does not fit
   /// there (a dead end). Without a core: distance(x, y).
   double distance(double x, double y, double theta) const;
+  /// The least of distance(x, y, theta) over all headings: on the same graph as it, for states
+  /// whose heading the body core does not describe (the T posture). Without a core: distance(x, y).
+  double distance_any_heading(double x, double y) const;
   double cell() const { return cell_; }
   /// Cells x heading bins where the body does not fit (statistics, tests).
   size_t blocked_headings() const { return blocked_count_; }
