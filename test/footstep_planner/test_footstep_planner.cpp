@@ -1,9 +1,11 @@
-#include <humanav/footstep_planner/ihm_generator.hpp>
 #include <humanav/footstep_planner/planner.hpp>
 #include <humanav/footstep_planner/problem_dump.hpp>
+#include <humanav/sim/walking_gait.hpp>
 #include <humanav/sim/walking_limits.hpp>
 
 #include "world_heightmap.hpp"
+
+#include "cached_ihms.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,10 +20,7 @@ using humanav::geometry::Pose2;
 
 namespace {
 
-const IhmSet& ihms() {
-  static const IhmSet set = load_or_generate_ihms(default_ihm_cache_path());
-  return set;
-}
+using humanav::footstep_planner::testing::ihms;
 
 PlannerOptions exhaustive(HeuristicKind h = HeuristicKind::dijkstra, double eps = 1.0) {
   PlannerOptions o;
@@ -377,6 +376,7 @@ TEST(FootstepActions, EngineLimitsAgreeWithTheWalkingController) {
   EXPECT_DOUBLE_EQ(planner.foot_width, engine.footprint.width);
   EXPECT_DOUBLE_EQ(planner.foot_center_x, engine.footprint.center_x);
   EXPECT_DOUBLE_EQ(planner.foot_clearance, engine.foot_clearance);
+  EXPECT_DOUBLE_EQ(kStandingSeparation, humanav::sim::GaitParams{}.stand_foot_separation);
   // and the same verdict on a step the controller clips (footprints overlap)
   const Pose2 overlapping{0.0, 0.085, 0.0};
   humanav::sim::RelativeFootstep step;

@@ -1,7 +1,8 @@
 // nearest_standable_centre: a stance the map refuses (the pose estimate and the heightmap disagree
 // by a centimetre at a bar) starts the plan from the nearest stance the map accepts.
-#include <humanav/footstep_planner/ihm_generator.hpp>
 #include <humanav/footstep_planner/start_pose.hpp>
+
+#include "cached_ihms.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +11,7 @@ using humanav::geometry::Pose2;
 
 namespace {
 
-const IhmSet& ihms() {
-  static const IhmSet set = load_or_generate_ihms(default_ihm_cache_path());
-  return set;
-}
+using humanav::footstep_planner::testing::ihms;
 
 TerrainMap bar_map() {
   TerrainMap m = TerrainMap::flat(1.0, 1.0, 0.004);

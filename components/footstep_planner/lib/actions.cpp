@@ -94,7 +94,7 @@ ActionSet ActionSet::nao(const Options& o) {
     // From the T posture the lead foot reaches 22 cm (over) or 20 cm (onto, down) sideways out of
     // the T foot, i.e. forward in the direction the robot faced, and turns back to that heading;
     // the trail foot lands beside it at the standing separation (docs/walking.md, test/sim).
-    const Pose2 trail{0, 0.095, 0};
+    const Pose2 trail{0, kStandingSeparation, 0};
     struct Special {
       ActionKind kind;
       const char* name;

@@ -9,8 +9,6 @@
 namespace humanav::footstep_planner {
 namespace {
 
-constexpr double kHalfSeparation = 0.0475;   // standing soles are 0.095 m apart (nao.md)
-
 // The robot centre a state stands for: beside its stance sole (right stance: to the left).
 Pose2 centre_of(const Pose2& sole, Foot stance) {
   return geometry::compose(sole, {0, stance == Foot::right ? kHalfSeparation : -kHalfSeparation, 0});
@@ -114,7 +112,6 @@ float BodyCore::min_z() const {
 BodyCore BodyCore::from(const IhmSet& ihms, const ActionSet& actions, double flatness, double spacing, double min_height) {
   BodyCore core;
   core.flatness = flatness;
-  constexpr double kHalfSeparation = 0.0475;
   for (const auto& [key, ihm] : ihms.all()) {
     if (key.context == Context::t_posture || key.action < 0 || key.action >= static_cast<int>(actions.size())) continue;
     if (is_macro(actions[key.action].kind)) continue;
@@ -597,7 +594,7 @@ void DijkstraHeuristic::compute_blocked(const TerrainMap& map, const std::vector
         bool blocked = true;
         for (int f = 0; f < 2 && blocked; ++f) {
           // the footprint centre of this stance foot: 2 cm ahead of the sole, 4.75 cm beside the centre
-          const double fx = 0.02, fy = f == 0 ? -0.0475 : 0.0475;
+          const double fx = 0.02, fy = f == 0 ? -kHalfSeparation : kHalfSeparation;
           int ix, iy;
           if (!cell_of(x + c * fx - s * fy, y + s * fx + c * fy, ix, iy)) { blocked = false; break; }
           const float z_s = stance_top[static_cast<size_t>(iy) * nx_ + ix] + static_cast<float>(core.flatness);

@@ -337,7 +337,7 @@ IhmSet generate_ihms(const ActionSet& full, const IhmGeneratorOptions& o,
     const auto z = animator.standing(grid);
     set.set_standing(to_ihm(grid, z, o.resolution));
   }
-  const auto close = engine_step(Foot::right, {0, 0.095, 0}, ActionKind::planar);   // feet together after the action
+  const auto close = engine_step(Foot::right, {0, kStandingSeparation, 0}, ActionKind::planar);   // feet together after the action
   for (const auto& a : full.actions()) {
     if (a.kind != ActionKind::planar && a.kind != ActionKind::t_step) continue;
     for (Context c : {Context::together, Context::forward, Context::backward}) {
@@ -379,7 +379,7 @@ IhmSet generate_ihms(const ActionSet& full, const IhmGeneratorOptions& o,
       anim.steps.push_back(engine_step(Foot::left, m.lead, m.kind, h));
       anim.steps.push_back(engine_step(Foot::right, m.trail, m.kind, 0));
       anim.last = 3;
-      anim.steps.push_back(engine_step(Foot::left, {0, 0.095, 0}, ActionKind::planar));
+      anim.steps.push_back(engine_step(Foot::left, {0, kStandingSeparation, 0}, ActionKind::planar));
       if (m.kind == ActionKind::onto) {
         const auto b = bounds_of({feet.lead, feet.trail}, limits, 0.015);
         anim.platform = std::array<double, 5>{b[0], b[1], b[2], b[3], h};

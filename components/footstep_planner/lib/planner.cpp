@@ -14,7 +14,6 @@
 namespace humanav::footstep_planner {
 namespace {
 
-constexpr double kHalfSeparation = 0.0475;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }

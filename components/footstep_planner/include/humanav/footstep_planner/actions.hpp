@@ -61,6 +61,12 @@ struct Action {
   double lead_duration = 0;      // special: time of the lead step alone (s)
 };
 
+/// Between the soles of the robot standing with its feet together (nao.md; the walking engine's
+/// sim::GaitParams::stand_foot_separation, checked by test_footstep_planner). The robot centre
+/// is half of it beside either sole.
+inline constexpr double kStandingSeparation = 0.095;
+inline constexpr double kHalfSeparation = kStandingSeparation / 2;
+
 /// The controller's limits per action (docs/walking.md "Action set and controller limits"): the
 /// Nao's robot::NaoStepLimits, which sim::ControllerLimits uses too, so that the planner needs no
 /// simulator; test_footstep_planner checks that the two agree.
