@@ -54,6 +54,13 @@ dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
                                           "m, a larger correction falls back to odometry");
   o.max_jump_rotation = M_PI / 180 * p.get_in_range("max_jump_rotation_deg", o.max_jump_rotation * 180 / M_PI, 0.01, 45.0,
                                                     "deg, a larger correction falls back to odometry");
+  auto& e = o.height_edges;
+  e.enabled = p.get("height_edges.enabled", e.enabled, "take x, y and yaw that GICP left free from the height images' edges");
+  e.resolution = p.get_in_range("height_edges.resolution", e.resolution, 0.002, 0.05, "m per height image cell");
+  e.min_correlation = p.get_in_range("height_edges.min_correlation", e.min_correlation, 0.1, 0.999,
+                                     "ECC correlation a refinement needs");
+  e.min_alignment_information = p.get_in_range("height_edges.min_alignment_information", e.min_alignment_information, 0.0, 1e5,
+                                               "GICP planar information below which a direction is free");
   return o;
 }
 
@@ -96,6 +103,10 @@ struct DepthOdometryNode {
 
   void report(const dodo::OdometryStep& s) {
     const auto p = s.estimate.translation();
+    if (!s.edge_refinement.isZero())
+      component.log().info("height edges ({} cells, correlation {:.3f}) moved the estimate by ({:+.1f}, {:+.1f}) mm, {:+.2f} deg",
+                           s.edges.edge_cells, s.edges.correlation, 1e3 * s.edge_refinement.x(), 1e3 * s.edge_refinement.y(),
+                           s.edge_refinement.z() * 180 / M_PI);
     if (s.first)
       component.log().info("first combined cloud ({} points) anchors the corrected frame at ({:.3f}, {:.3f})", s.points, p.x(), p.y());
     else if (!s.fallback.empty())

@@ -4,7 +4,7 @@
 humanav_library(humanav_footstep_planner
   SOURCES lib/actions.cpp lib/terrain.cpp lib/ihm.cpp lib/heuristic.cpp lib/planner.cpp
           lib/start_pose.cpp lib/problem_dump.cpp
-  DEPS humanav_geometry humanav_robot humanav_grid)
+  DEPS humanav_geometry humanav_robot humanav_grid humanav_process)
 # The IHM generator animates the simulator's walking engine (the controller that executes plans).
 humanav_library(humanav_footstep_ihm SOURCES lib/ihm_generator.cpp DEPS humanav_footstep_planner humanav_sim)
 add_subdirectory(tools)

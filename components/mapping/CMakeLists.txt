@@ -2,7 +2,7 @@
 # its 2D projection over the floor level. lib/ is pure C++ (no DDS); node.cpp is the wiring.
 find_package(octomap REQUIRED)
 humanav_library(humanav_mapping SOURCES lib/local_map.cpp lib/projection.cpp lib/mapper.cpp
-  DEPS humanav_pointcloud humanav_grid humanav_robot ${OCTOMAP_LIBRARIES})
+  DEPS humanav_pointcloud humanav_grid humanav_robot humanav_process ${OCTOMAP_LIBRARIES})
 target_include_directories(humanav_mapping SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 
 humanav_executable(humanav_mapping_node SOURCES node.cpp

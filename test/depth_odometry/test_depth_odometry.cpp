@@ -8,6 +8,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <random>
 
 namespace {
 
@@ -385,3 +386,78 @@ TEST(DepthOdometryOptions, AreValidated) {
 }
 
 }  // namespace
+
+namespace {
+
+namespace dodo = humanav::depth_odometry;
+
+/// Two 5 cm risers across x (at x 0.8 and 1.1, running along y) on a 5 mm grid with +-1 mm of
+/// noise, every point moved by `placed` (the error of where the alignment put the cloud).
+pcl::PointCloud<pcl::PointXYZ> two_risers(const humanav::geometry::Pose3& placed, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> noise(-0.001f, 0.001f);
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  for (double x = 0.3; x < 1.5; x += 0.005)
+    for (double y = -0.6; y < 0.6; y += 0.005) {
+      const double z = x < 0.8 ? 0.0 : x < 1.1 ? 0.05 : 0.10;
+      const Eigen::Vector3d p = placed * Eigen::Vector3d(x, y, z);
+      cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()) + noise(rng)));
+    }
+  return cloud;
+}
+
+humanav::geometry::Pose3 planar_error(double dx, double dy, double yaw) {
+  humanav::geometry::Pose3 p = humanav::geometry::Pose3::Identity();
+  p.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  p.translation() = Eigen::Vector3d(dx, dy, 0.004);   // and a height offset, which ECC ignores
+  return p;
+}
+
+}  // namespace
+
+TEST(HeightEdges, RisersFixYawAndTheDistanceToThemButNotTheWayAlongThem) {
+  const auto error = planar_error(0.012, 0.02, 0.8 * M_PI / 180);
+  const auto target = two_risers(humanav::geometry::Pose3::Identity(), 1), source = two_risers(error, 2);
+  const dodo::HeightEdgeOptions options;
+  const Eigen::Vector2d centre(0.2, 0.0);
+  const auto fit = dodo::fit_height_edges(target, source, centre, options);
+  ASSERT_TRUE(fit.ok) << fit.failure;
+  EXPECT_GT(fit.edge_cells, 100);
+  // GICP fixed nothing: the edges give x and yaw; y (along the risers) they leave free
+  const Eigen::Vector3d taken = dodo::free_part(fit, Eigen::Matrix3d::Zero(), options);
+  const auto corrected = dodo::planar_increment(taken, centre) * error;
+  EXPECT_NEAR(humanav::geometry::yaw_of(corrected), 0.0, 0.1 * M_PI / 180);
+  EXPECT_NEAR((corrected * Eigen::Vector3d(1.0, 0, 0)).x(), 1.0, 0.003);   // the risers back in place
+  EXPECT_NEAR(taken.y(), 0.0, 0.002);   // not along them: no information there
+  // GICP fixed x and yaw: nothing is taken
+  const Eigen::Matrix3d gicp_fixed = Eigen::Vector3d(500, 0, 500).asDiagonal();
+  EXPECT_LT(dodo::free_part(fit, gicp_fixed, options).norm(), 1e-9);
+}
+
+TEST(HeightEdges, AFlatFloorHasNoEdgesAndADropsShadowIsItsEdge) {
+  pcl::PointCloud<pcl::PointXYZ> floor;
+  for (double x = 0.3; x < 1.5; x += 0.005)
+    for (double y = -0.6; y < 0.6; y += 0.005) floor.push_back(pcl::PointXYZ(static_cast<float>(x), static_cast<float>(y), 0.0f));
+  const dodo::HeightEdgeOptions options;
+  const auto flat = dodo::fit_height_edges(floor, floor, {0.2, 0.0}, options);
+  EXPECT_FALSE(flat.ok);
+  EXPECT_NE(flat.failure.find("too few height edges"), std::string::npos) << flat.failure;
+  // A 5 cm drop at x 0.9 seen from x < 0: the 6 cm behind its edge are out of sight.
+  const auto drop = [](const humanav::geometry::Pose3& placed) {
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    for (double x = 0.3; x < 1.5; x += 0.005)
+      for (double y = -0.6; y < 0.6; y += 0.005) {
+        if (x >= 0.9 && x < 0.96) continue;
+        const Eigen::Vector3d p = placed * Eigen::Vector3d(x, y, x < 0.9 ? 0.05 : 0.0);
+        cloud.push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+      }
+    return cloud;
+  };
+  const auto error = planar_error(0.01, 0.0, -0.6 * M_PI / 180);
+  const auto fit = dodo::fit_height_edges(drop(humanav::geometry::Pose3::Identity()), drop(error), {0.2, 0.0}, options);
+  ASSERT_TRUE(fit.ok) << fit.failure;
+  const auto corrected = dodo::planar_increment(dodo::free_part(fit, Eigen::Matrix3d::Zero(), options), {0.2, 0.0}) * error;
+  // the edge of the upper surface back in place; of the 0.6 deg, 0.2 are left (one edge, 1 cm cells)
+  EXPECT_NEAR(humanav::geometry::yaw_of(corrected), 0.0, 0.25 * M_PI / 180);
+  EXPECT_NEAR((corrected * Eigen::Vector3d(0.9, 0, 0)).x(), 0.9, 0.003);
+}

@@ -1,4 +1,5 @@
 #include <humanav/depth_odometry/aligner.hpp>
+#include <humanav/process/cpu_time.hpp>
 
 #include <Eigen/Eigenvalues>
 #include <pcl/filters/extract_indices.h>
@@ -138,11 +139,7 @@ geometry::Pose3 from_twist(const Eigen::Matrix<double, 6, 1>& x) {
 
 }  // namespace
 
-double thread_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using process::thread_cpu_seconds;
 
 std::string validate(const AlignerOptions& o) {
   if (!(o.voxel_size >= 0) || o.voxel_size > 0.5) return "voxel_size must be in [0, 0.5] m";
@@ -258,6 +255,7 @@ geometry::Pose3 Aligner::remap_degenerate(const Cloud& aligned, const geometry::
   Eigen::Matrix3d Hp;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) Hp(r, c) = H(planar[r], planar[c]);
+  a.planar_information = Hp;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Hp);
   const double largest = eig.eigenvalues().maxCoeff();
   if (!(largest > 0)) return result;
@@ -319,12 +317,12 @@ PreparedCloud Aligner::merged(const std::vector<const PreparedCloud*>& clouds) {
 
 Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geometry::Pose3& guess, const Eigen::Vector3d& centre) {
   Alignment a;
-  const double t0 = thread_seconds();
+  const double t0 = thread_cpu_seconds();
   if (source.points->size() < options_.min_points || target.points->size() < options_.min_points) {
     a.failure = "too few points to align (" + std::to_string(source.points->size()) + " and " +
                 std::to_string(target.points->size()) + " after ground removal and thinning, need " +
                 std::to_string(options_.min_points) + ")";
-    a.seconds = thread_seconds() - t0;
+    a.seconds = thread_cpu_seconds() - t0;
     return a;
   }
   auto& g = impl_->gicp;
@@ -348,7 +346,7 @@ Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geo
     pcl::transformPointCloud(*source_local, aligned, Eigen::Affine3f(local.matrix().cast<float>()));
   }
   measure_overlap(aligned, a);
-  a.seconds = thread_seconds() - t0;
+  a.seconds = thread_cpu_seconds() - t0;
   if (!a.converged)
     a.failure = "GICP did not converge";
   else if (!a.transform.matrix().allFinite())

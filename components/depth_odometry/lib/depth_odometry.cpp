@@ -1,4 +1,7 @@
 #include <humanav/depth_odometry/depth_odometry.hpp>
+#include <humanav/process/cpu_time.hpp>
+
+#include <pcl/common/transforms.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +12,7 @@ namespace humanav::depth_odometry {
 std::string validate(const DepthOdometryOptions& o) {
   if (auto why = validate(o.views); !why.empty()) return why;
   if (auto why = validate(o.aligner); !why.empty()) return why;
+  if (auto why = validate(o.height_edges); !why.empty()) return why;
   if (o.model_clouds < 1 || o.model_clouds > 20) return "model_clouds must be in [1, 20]";
   if (!(o.max_jump_translation > 0) || !(o.max_jump_rotation > 0)) return "max_jump_translation and max_jump_rotation must be positive";
   if (!(o.max_level_angle > 0)) return "max_level_angle must be positive";
@@ -93,6 +97,35 @@ std::optional<double> DepthOdometry::surface_seen_at(const Eigen::Vector2d& xy, 
   return z[z.size() / 2];
 }
 
+void DepthOdometry::refine_with_height_edges(const CombinedCloud& cloud, OdometryStep& s) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr placed(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::transformPointCloud(*cloud.points, *placed, Eigen::Affine3f(correction_.matrix().cast<float>()));
+  const auto previous = std::move(previous_raw_);
+  previous_raw_ = placed;
+  if (!previous || s.first) return;
+  // GICP's planar information says what it fixed; a fallback fixed nothing. Without the
+  // information (degeneracy_ratio 0) GICP's answer stands.
+  if (s.aligned && options_.aligner.degeneracy_ratio <= 0) return;
+  const Eigen::Matrix3d fixed = s.aligned ? s.alignment.planar_information : Eigen::Matrix3d::Zero();
+  const auto& o = options_.height_edges;
+  if (!fixed_nothing(fixed, o)) return;
+  const Eigen::Vector2d centre = (correction_ * cloud.torso_in_odom.translation()).head<2>();
+  s.edges = fit_height_edges(*previous, *placed, centre, o);
+  s.edge_refinement = free_part(s.edges, fixed, o);
+  if (s.edge_refinement.head<2>().norm() > o.max_translation || std::abs(s.edge_refinement.z()) > o.max_rotation) {
+    s.edges.failure = "height edges would move the pose by " + std::to_string(100 * s.edge_refinement.head<2>().norm()) +
+                      " cm and " + std::to_string(s.edge_refinement.z() * 180 / M_PI) + " deg (bound " +
+                      std::to_string(100 * o.max_translation) + " cm, " + std::to_string(o.max_rotation * 180 / M_PI) + " deg)";
+    s.edges.ok = false;
+    s.edge_refinement.setZero();
+    return;
+  }
+  if (s.edge_refinement.isZero()) return;
+  const geometry::Pose3 step = planar_increment(s.edge_refinement, centre);
+  correction_ = step * correction_;
+  pcl::transformPointCloud(*placed, *previous_raw_, Eigen::Affine3f(step.matrix().cast<float>()));
+}
+
 void DepthOdometry::add_to_model(PreparedCloud&& cloud, double head_pitch) {
   aligner_.ensure_covariances(cloud);
   target_.reset();
@@ -129,9 +162,9 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   s.stamp_ns = cloud.stamp_ns;
   s.odometry = cloud.torso_in_odom;
   s.points = cloud.points->size();
-  const double t0 = thread_seconds();
+  const double t0 = process::thread_cpu_seconds();
   PreparedCloud prepared = aligner_.prepare(*cloud.points, cloud.stance_sole_in_odom.translation().z());
-  s.prepare_seconds = thread_seconds() - t0;
+  s.prepare_seconds = process::thread_cpu_seconds() - t0;
   s.ground_points = prepared.ground_points;
   s.aligned_points = prepared.points->size();
   // The plane ground removal found is the floor only where the robot stands on it (on a narrow
@@ -159,6 +192,7 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   correction_ = s.aligned ? s.alignment.transform : guess;
   if (level && !level_first) correction_ = levelled(correction_, prepared.ground_normal(), cloud, s.levelled);
   if (options_.hold_floor_height && below_sole) hold_floor(*below_sole, cloud, guess, s);
+  if (options_.height_edges.enabled) refine_with_height_edges(cloud, s);
   s.correction = correction_;
   s.estimate = correction_ * cloud.torso_in_odom;
   s.stance_sole = correction_ * cloud.stance_sole_in_odom;

@@ -1,4 +1,5 @@
 #include <humanav/footstep_planner/planner.hpp>
+#include <humanav/process/cpu_time.hpp>
 #include <humanav/footstep_planner/start_pose.hpp>
 
 #include <algorithm>
@@ -436,11 +437,7 @@ struct Workspace {
 
 PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, const Pose2& goal) const {
   // Wall time (the node's deadline), or the thread's CPU time for benchmarks on a shared machine.
-  auto cpu_now = [] {
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-  };
+  const auto cpu_now = process::thread_cpu_seconds;
   const bool cpu = options_.cpu_time_limit;
   const auto t0 = Clock::now();
   const double cpu0 = cpu ? cpu_now() : 0.0;

@@ -1,4 +1,5 @@
 #include <humanav/heightmap/height_filter.hpp>
+#include <humanav/process/cpu_time.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -8,11 +9,7 @@
 namespace humanav::heightmap {
 namespace {
 
-double thread_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using process::thread_cpu_seconds;
 
 constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
 
@@ -113,7 +110,7 @@ void HeightFilter::clear_free_space(const pcl::PointCloud<pcl::PointXYZ>& points
 InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& ranges, double walked,
                                  const Viewpoints* from) {
   InsertStats s;
-  const double t0 = thread_seconds();
+  const double t0 = thread_cpu_seconds();
   s.points = points.size();
   const auto& lim = options_.limit;
   // The extent of the usable points decides whether the grid grows.
@@ -177,7 +174,7 @@ InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, c
     grid_.variances[c] = static_cast<float>(var_z * var_c / (var_c + var_z));          // (5.3)
   }
   s.cells_updated = touched_.size();
-  s.seconds = thread_seconds() - t0;
+  s.seconds = thread_cpu_seconds() - t0;
   return s;
 }
 

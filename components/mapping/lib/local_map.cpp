@@ -1,4 +1,5 @@
 #include <humanav/mapping/local_map.hpp>
+#include <humanav/process/cpu_time.hpp>
 
 #include <algorithm>
 #include <array>
@@ -14,11 +15,7 @@ namespace {
 
 double probability(double log_odds) { return 1.0 / (1.0 + std::exp(-log_odds)); }
 
-double thread_cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
-}
+using process::thread_cpu_ms;
 
 uint64_t pack(const octomap::OcTreeKey& k) {
   return (static_cast<uint64_t>(k[0]) << 32) | (static_cast<uint64_t>(k[1]) << 16) | k[2];

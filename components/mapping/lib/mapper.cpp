@@ -1,4 +1,5 @@
 #include <humanav/mapping/mapper.hpp>
+#include <humanav/process/cpu_time.hpp>
 
 #include <cmath>
 #include <ctime>
@@ -7,11 +8,7 @@ namespace humanav::mapping {
 
 namespace {
 
-double thread_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
+using process::thread_cpu_ms;
 
 bool finite(const geometry::Pose3& p) { return p.matrix().allFinite(); }
 
@@ -164,12 +161,12 @@ std::optional<CloudUpdate> Mapper::insert(const PendingCloud& c, std::string& wh
   u.stamp_ns = c.stamp_ns;
   u.floor_level = floor;
   if (projection_) u.band_rebuilt = projection_->set_floor(floor, local_.tree());
-  const double t0 = thread_ms();
+  const double t0 = thread_cpu_ms();
   u.insert = local_.insert(*c.cloud, camera, floor);
-  const double t1 = thread_ms();
+  const double t1 = thread_cpu_ms();
   if (projection_) projection_->update();
   u.insert_ms = t1 - t0;
-  u.projection_ms = thread_ms() - t1;
+  u.projection_ms = thread_cpu_ms() - t1;
   return u;
 }
 

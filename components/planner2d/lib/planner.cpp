@@ -1,4 +1,5 @@
 #include <humanav/planner2d/planner.hpp>
+#include <humanav/process/cpu_time.hpp>
 
 #include <cmath>
 #include <ctime>
@@ -7,11 +8,7 @@
 namespace humanav::planner2d {
 
 namespace {
-double thread_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
+using process::thread_cpu_ms;
 std::string point(const Eigen::Vector2d& p) {
   std::ostringstream s;
   s.precision(2);
@@ -126,9 +123,9 @@ std::optional<PlanAnswer> Planner::try_plan(const std::string& trigger) {
     state_ = State::idle;
     return a;
   }
-  const double t0 = thread_ms();
+  const double t0 = thread_cpu_ms();
   AStarResult r = plan(field_, start, goal, options_.astar);
-  a.planning_ms = thread_ms() - t0;
+  a.planning_ms = thread_cpu_ms() - t0;
   a.expanded = r.expanded;
   if (!r.found) {
     a.result = PlanResult::no_path;

@@ -1,6 +1,7 @@
 #include "clutter_course.hpp"
 
 #include <humanav/heightmap/heightmap_builder.hpp>
+#include <humanav/process/cpu_time.hpp>
 #include <humanav/msg/cloud.hpp>
 #include <humanav/msg/pcl.hpp>
 #include <humanav/sim/simulator.hpp>
@@ -220,7 +221,8 @@ class Course {
     s.odometry_sole_z_error = c.stance_sole_in_odom.translation().z() - true_sole_z;
     s.aligned = step.aligned;
     s.fallback = step.fallback;
-    s.alignment_s = step.prepare_seconds + step.alignment.seconds;
+    s.alignment_s = step.prepare_seconds + step.alignment.seconds + step.edges.seconds;
+    s.edge_refined = !step.edge_refinement.isZero();
     s.points = step.points;
     s.aligned_points = step.aligned_points;
     s.heightmap_ms = 1e3 * heightmap_.insert(c, step.correction).insert.seconds;
@@ -229,12 +231,12 @@ class Course {
   }
 
   double plain_alignment(const depth_odometry::CombinedCloud& c) {
-    const double t0 = depth_odometry::thread_seconds();
+    const double t0 = process::thread_cpu_seconds();
     auto raw = plain_.prepare(*c.points, 0.0);
     double seconds = 0;
     if (previous_raw_) {
       plain_.align(raw, *previous_raw_, geometry::Pose3::Identity(), c.torso_in_odom.translation());
-      seconds = depth_odometry::thread_seconds() - t0;
+      seconds = process::thread_cpu_seconds() - t0;
     }
     previous_raw_ = std::move(raw);
     return seconds;

@@ -37,7 +37,8 @@ struct Stop {
   double sole_z_error = 0, odometry_sole_z_error = 0;   // m: the stance sole's height in the odom frame, estimate / FK odometry - truth
   bool aligned = false;
   std::string fallback;
-  double alignment_s = 0;                  // ground removal + thinning + GICP
+  double alignment_s = 0;                  // ground removal + thinning + GICP (+ height edges)
+  bool edge_refined = false;               // the height edges moved the estimate
   double plain_alignment_s = 0;            // plain GICP on the raw clouds (0: not run)
   double heightmap_ms = 0;
   size_t points = 0, aligned_points = 0;

@@ -76,6 +76,9 @@ struct Alignment {
   double inlier_rms = 0;                     // m, their RMS distance
   double seconds = 0;                        // thread CPU time of the alignment
   int degenerate_directions = 0;             // of x, y, z, yaw: kept at the guess (degeneracy_ratio)
+  // The point-to-plane information of x, y and yaw at the solution (left increment about the
+  // alignment's centre, target frame); zero when not computed (degeneracy_ratio 0).
+  Eigen::Matrix3d planar_information = Eigen::Matrix3d::Zero();
 };
 
 class Aligner {
@@ -113,8 +116,5 @@ class Aligner {
   AlignerOptions options_;
   std::unique_ptr<Impl> impl_;
 };
-
-/// Thread CPU time in seconds (alignment and map update timings).
-double thread_seconds();
 
 }  // namespace humanav::depth_odometry

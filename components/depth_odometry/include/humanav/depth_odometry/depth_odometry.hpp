@@ -21,6 +21,7 @@
 // solves x, y, z and yaw only.
 
 #include <humanav/depth_odometry/aligner.hpp>
+#include <humanav/depth_odometry/height_edges.hpp>
 #include <humanav/depth_odometry/view_collector.hpp>
 
 #include <deque>
@@ -67,6 +68,10 @@ struct DepthOdometryOptions {
   double max_surface_offset = 0.03;            // m: GICP's and odometry's height error at a step
   size_t min_surface_points = 8;
   double max_floor_below_sole = 0.01;          // m: a plane farther from the stance sole is not its floor (no levelling either)
+  // x, y and yaw that GICP (or a fallback to odometry) left free, taken from the edges of the two
+  // clouds' height images where those fix them (height_edges.hpp): on the steps the treads'
+  // edges fix the yaw that ground-removed GICP cannot see.
+  HeightEdgeOptions height_edges;
 };
 
 /// Why the options are unusable (empty when fine).
@@ -88,6 +93,8 @@ struct OdometryStep {
   double prepare_seconds = 0;                    // ground removal and thinning
   double levelled = 0;                           // rad the floor was tilted in the corrected frame
   double floor_held = 0;                         // m the correction's z moved to keep the robot on the previous floor
+  HeightEdgeFit edges;                           // the height images' fit (height_edges.enabled)
+  Eigen::Vector3d edge_refinement = Eigen::Vector3d::Zero();   // x, y, yaw taken from it (left increment about the torso)
 };
 
 struct DepthCloudOutcome {
@@ -128,6 +135,8 @@ class DepthOdometry {
   /// The median height of the previous cloud's points around `xy` within max_surface_offset of `near_z`.
   std::optional<double> surface_seen_at(const Eigen::Vector2d& xy, double near_z) const;
   void add_to_model(PreparedCloud&& cloud, double head_pitch);
+  /// Takes from the height edges of `cloud` against the previous one what the alignment left free.
+  void refine_with_height_edges(const CombinedCloud& cloud, OdometryStep& s);
   /// The target for a cloud at `head_pitch`: the model, and the newest earlier cloud at that pitch.
   PreparedCloud& target_for(double head_pitch, size_t& clouds);
 
@@ -143,6 +152,7 @@ class DepthOdometry {
   bool previous_seen_ = false;
   geometry::Pose3 correction_ = geometry::Pose3::Identity();
   std::optional<double> floor_height_;            // of the floor under the last stop's stance sole, corrected frame
+  pcl::PointCloud<pcl::PointXYZ>::Ptr previous_raw_;   // the last combined cloud, corrected frame (height edges)
 };
 
 }  // namespace humanav::depth_odometry
