@@ -562,6 +562,11 @@ TEST(Planner, ClimbsTheClutterCourseStepsUpAndDownWithTheBodyAwareHeuristic) {
   EXPECT_EQ(onto, 2);
   EXPECT_EQ(down, 2);
   EXPECT_FALSE(planner.check_plan(map, r).has_value());
+  // every lead and trail of them keeps height_change_footprint_grow (2 cm) from the risers
+  for (const auto& step : r.steps())
+    if (changes_height(step.kind))
+      EXPECT_TRUE(footprint_support(map, step.pose, planner.limits(), 0.0195).flat(o.flatness))
+          << kind_name(step.kind) << " at x " << step.pose.x;
 }
 
 TEST(Planner, TurnsSidewaysThroughTheClutterCoursePassage) {

@@ -270,10 +270,11 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
     out.dz = dz;
     return true;
   }
+  const double grow = changes_height(a.kind) ? options_.height_change_footprint_grow : options_.special_footprint_grow;
   GridPose lead_grid;
   if (!place(tables.landing, grid, from.sole, swing, a.lead, lead_grid, out.lead))
     return fail([] { return std::string("lead step outside the controller's limits on the state grid"); });
-  if (!support_at(out.lead, lead_grid, from.z, out.z_lead, bad, options_.special_footprint_grow))
+  if (!support_at(out.lead, lead_grid, from.z, out.z_lead, bad, grow))
     return fail([&] { return "lead " + bad; });
   const double dz = out.z_lead - from.z;
   if (dz < a.dz_min || dz > a.dz_max) return fail([&] { return "lead height difference " + fmt_cm(dz) + " (eq. 5.4)"; });
@@ -281,7 +282,7 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
   if (!place(tables.trail, &lead_grid, out.lead, from.stance, a.trail, out.grid, trail))
     return fail([] { return std::string("trail step outside the controller's limits on the state grid"); });
   double z_trail = 0;
-  if (!support_at(trail, out.grid, out.z_lead, z_trail, bad, options_.special_footprint_grow))
+  if (!support_at(trail, out.grid, out.z_lead, z_trail, bad, grow))
     return fail([&] { return "trail " + bad; });
   if (std::abs(z_trail - out.z_lead) > actions_[0].dz_max)
     return fail([&] { return "trail lands " + fmt_cm(z_trail - out.z_lead) + " off the lead"; });

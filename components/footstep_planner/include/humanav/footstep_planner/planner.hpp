@@ -28,6 +28,12 @@ struct PlannerOptions {
   // edge (clutter_bar: landings 3-6 mm short, a few degrees turned). 12 mm left no step-over over
   // the bar where the camera-built map has it 5.6 cm wide (two of five runs).
   double special_footprint_grow = 0.008;
+  // ... for the lead and trail of a step-onto / step-down: an edge lies behind the trail (the riser
+  // it came down from, or the drop it came up over), and the trail lands up to 2 cm short
+  // (clutter_steps: a trail 14 mm in front of the riser touched it at its next lift-off; on the
+  // course a trail landed with its heel over the edge, 65 % supported, and the robot fell).
+  // The treads (0.3 m) leave room for it; the bar's step-over window does not (special above).
+  double height_change_footprint_grow = 0.02;
   HeuristicKind heuristic = HeuristicKind::dijkstra;
   double initial_epsilon = 8.0;     // ARA* suboptimality bound of the first search (thesis 5.5.1)
   double time_limit = 5.0;          // s; <= 0: search until epsilon = 1 is done
