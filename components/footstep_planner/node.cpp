@@ -223,10 +223,11 @@ struct FootstepNode {
         start = shifted->centre;
       }
     }
-    plan = planner->plan(planning_map(*terrain), start, *goal);
+    const fsp::TerrainMap& map = planning_map(*terrain);
+    plan = planner->plan(map, start, *goal);
     if (!plan->ok()) {
       const std::string why = std::string(fsp::status_name(plan->status)) + ": " + plan->reason;
-      write_down_failure(start, why);
+      write_down_failure(map, start, why);
       return publish_failure(goal_id, why);
     }
     component.log().info("goal {} ({}): {} footsteps, {:.1f} s of walking, eps {:.2f}, first after {:.3f} s, {} states",
@@ -244,13 +245,13 @@ struct FootstepNode {
     return *ground_under_feet;
   }
 
-  /// The failed problem as files for humanav_fsp_plan_on_dump (`failure_dump_dir`; empty: off).
-  void write_down_failure(const Pose2& start, const std::string& why) {
+  /// The failed problem on `map` as files for humanav_fsp_plan_on_dump (`failure_dump_dir`; empty: off).
+  void write_down_failure(const fsp::TerrainMap& map, const Pose2& start, const std::string& why) {
     if (failure_dump_dir.empty()) return;
     fsp::PlanningProblem problem{start, *goal, planner->options(), level_tolerance, why};
     const std::string base = failure_dump_dir + "/footstep_goal_" + std::to_string(goal_id);
     std::string error;
-    if (fsp::write_problem(base, planning_map(*terrain), problem, &error))
+    if (fsp::write_problem(base, map, problem, &error))
       component.log().info("goal {}: the problem is in {}_problem.txt (humanav_fsp_plan_on_dump replays it)", goal_id, base);
     else
       component.log().warn("goal {}: cannot write the failed problem down: {}", goal_id, error);

@@ -62,16 +62,14 @@ cv::Mat1f height_image(const pcl::PointCloud<pcl::PointXYZ>& cloud, const Eigen:
 }
 
 cv::Mat1b known_cells(const cv::Mat1f& image) {
-  cv::Mat1b known(image.size(), 0);
-  for (int v = 0; v < image.rows; ++v)
-    for (int u = 0; u < image.cols; ++u) known(v, u) = std::isnan(image(v, u)) ? 0 : 255;
+  cv::Mat1b known;
+  cv::compare(image, image, known, cv::CMP_EQ);   // NaN is unequal to itself
   return known;
 }
 
 cv::Mat1f without_unknown(const cv::Mat1f& image, float fill) {
   cv::Mat1f out = image.clone();   // (a region of an image: clone() makes it continuous)
-  for (auto& h : out)
-    if (std::isnan(h)) h = fill;
+  cv::patchNaNs(out, fill);
   return out;
 }
 
