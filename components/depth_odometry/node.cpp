@@ -29,6 +29,8 @@ dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
   a.voxel_size = p.get_in_range("gicp.voxel_size", a.voxel_size, 0.0, 0.5, "m, voxel grid thinning (0: none)");
   a.k_correspondences = p.get_in_range("gicp.k_correspondences", a.k_correspondences, 5, 100, "neighbours per covariance");
   a.max_correspondence_distance = p.get_in_range("gicp.max_correspondence_distance", a.max_correspondence_distance, 0.005, 1.0, "m");
+  a.retry_correspondence_distance = p.get_in_range("gicp.retry_correspondence_distance", a.retry_correspondence_distance, 0.0, 1.0,
+                                                   "m: a failed alignment runs again from this wide basin (0: no retry)");
   a.max_iterations = p.get_in_range("gicp.max_iterations", a.max_iterations, 1, 500, "GICP iterations");
   a.min_points = static_cast<size_t>(p.get_in_range("gicp.min_points", static_cast<int>(a.min_points), 20, 1000000,
                                                     "fewer points after filtering: fall back to odometry"));
@@ -54,6 +56,8 @@ dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
                                           "m, a larger correction falls back to odometry");
   o.max_jump_rotation = M_PI / 180 * p.get_in_range("max_jump_rotation_deg", o.max_jump_rotation * 180 / M_PI, 0.01, 45.0,
                                                     "deg, a larger correction falls back to odometry");
+  o.max_jump_share_of_motion = p.get_in_range("max_jump_share_of_motion", o.max_jump_share_of_motion, 0.0, 1.0,
+                                              "the jump bounds grow by this share of odometry's motion since the previous cloud (slip)");
   auto& e = o.height_edges;
   e.enabled = p.get("height_edges.enabled", e.enabled, "take x, y and yaw that GICP left free from the height images' edges");
   e.resolution = p.get_in_range("height_edges.resolution", e.resolution, 0.002, 0.05, "m per height image cell");
@@ -113,9 +117,10 @@ struct DepthOdometryNode {
       component.log().warn("alignment not used, odometry for this step: {} (levelled {:.2f} deg, floor held {:+.1f} mm)", s.fallback,
                            s.levelled * 180 / M_PI, 1e3 * s.floor_held);
     else
-      component.log().info("aligned {} points ({} ground removed) to {} points of the last {} clouds in {:.0f} ms, {:.0f} % overlap, "
+      component.log().info("aligned {} points ({} ground removed) to {} points of the last {} clouds{} in {:.0f} ms, {:.0f} % overlap, "
                            "{} of 4 directions (x, y, z, yaw) unconstrained (odometry kept): torso ({:.3f}, {:.3f}) yaw {:.1f} deg, correction z {:+.1f} mm, levelled {:.2f} deg, floor held {:+.1f} mm",
-                           s.aligned_points, s.ground_points, s.model_points, s.model_clouds, 1e3 * (s.alignment.seconds + s.prepare_seconds), 100 * s.alignment.overlap,
+                           s.aligned_points, s.ground_points, s.model_points, s.model_clouds,
+                           s.alignment.retried ? " (wide-basin retry)" : "", 1e3 * (s.alignment.seconds + s.prepare_seconds), 100 * s.alignment.overlap,
                            s.alignment.degenerate_directions, p.x(), p.y(), humanav::geometry::yaw_of(s.estimate) * 180 / M_PI,
                            1e3 * s.correction.translation().z(), s.levelled * 180 / M_PI, 1e3 * s.floor_held);
   }

@@ -225,6 +225,7 @@ TEST_F(Fixture, AFeaturelessFloorFallsBackToOdometryAndSaysWhy) {
 TEST_F(Fixture, ACorrectionBeyondTheBoundFallsBackToOdometry) {
   dodo::DepthOdometryOptions o;
   o.max_jump_translation = 0.01;   // the 3 cm error exceeds it
+  o.max_jump_share_of_motion = 0;
   dodo::DepthOdometry d(model, o);
   const auto world = test::cluttered_world();
   ASSERT_EQ(stop(d, kSecond, world, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
@@ -235,6 +236,28 @@ TEST_F(Fixture, ACorrectionBeyondTheBoundFallsBackToOdometry) {
   EXPECT_NE(steps[0].fallback.find("bound"), std::string::npos) << steps[0].fallback;
   EXPECT_LT((steps[0].estimate.translation() - odom.translation()).norm(), 1e-3);
   EXPECT_LT(humanav::geometry::rotation_angle(steps[0].estimate.linear(), odom.linear()), 0.1 * M_PI / 180);
+}
+
+TEST_F(Fixture, ATurnInPlaceThatSlippedBeyondTheFixedBoundIsCorrected) {
+  // Odometry believes a 40 deg turn; the feet slipped and the robot turned 34 deg: a 6 deg error,
+  // beyond the fixed 4 deg bound but within its share of the turn.
+  dodo::DepthOdometry d(model);
+  const auto world = test::cluttered_world();
+  ASSERT_EQ(stop(d, kSecond, world, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
+  const Pose3 truth = standing(0, 0, -34 * M_PI / 180), odom = standing(0, 0, -40 * M_PI / 180);
+  auto steps = stop(d, 4 * kSecond, world, odom, truth);
+  ASSERT_EQ(steps.size(), 1u);
+  ASSERT_TRUE(steps[0].aligned) << steps[0].fallback;
+  EXPECT_NEAR(humanav::geometry::rotation_angle(steps[0].estimate.linear(), truth.linear()), 0.0, 0.5 * M_PI / 180);
+
+  dodo::DepthOdometryOptions fixed;
+  fixed.max_jump_share_of_motion = 0;
+  dodo::DepthOdometry d_fixed(model, fixed);
+  ASSERT_EQ(stop(d_fixed, kSecond, world, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
+  steps = stop(d_fixed, 4 * kSecond, world, odom, truth);
+  ASSERT_EQ(steps.size(), 1u);
+  EXPECT_FALSE(steps[0].aligned);
+  EXPECT_NE(steps[0].fallback.find("bound"), std::string::npos) << steps[0].fallback;
 }
 
 TEST_F(Fixture, CloudsWhileWalkingOrLookingAheadAreNotViews) {
@@ -309,10 +332,8 @@ TEST_F(Fixture, StructureOutOfViewForAStopStillAnchorsTheNextInTheLocalModel) {
   EXPECT_GT(std::abs(frame_to_frame.estimate.translation().y()), 0.012);
 }
 
-TEST(Aligner, PlanarStepKeepsTheGuessTiltAndFindsYaw) {
-  // A cluttered scene (ground removed) and the same scene turned by 2 deg yaw and tilted by
-  // 1 deg: without estimate_tilt GICP solves x, y, z and yaw only - the roll and pitch stay the
-  // guess's (the floor levelled them); with it, PCL's 6-DoF step finds the tilt as well.
+/// The surfaces of the cluttered world's boxes, 1 cm apart (no floor).
+pcl::PointCloud<pcl::PointXYZ> cluttered_surface_cloud() {
   pcl::PointCloud<pcl::PointXYZ> scene;
   for (const auto& b : test::cluttered_world().boxes)
     for (double x = b.min.x(); x <= b.max.x() + 1e-9; x += 0.01)
@@ -322,13 +343,26 @@ TEST(Aligner, PlanarStepKeepsTheGuessTiltAndFindsYaw) {
                                y > b.max.y() - 0.005 || z > b.max.z() - 0.005;
           if (surface) scene.push_back(pcl::PointXYZ(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)));
         }
-  const Pose3 motion = pose_from_xyz_rpy(0.01, -0.01, 0, 0, 1.0 * M_PI / 180, 2.0 * M_PI / 180);
+  return scene;
+}
+
+/// `scene` in the frame of a sensor that moved by `motion`.
+pcl::PointCloud<pcl::PointXYZ> seen_after(const pcl::PointCloud<pcl::PointXYZ>& scene, const Pose3& motion) {
   pcl::PointCloud<pcl::PointXYZ> moved;
   for (const auto& p : scene) {
     pcl::PointXYZ q;
     q.getVector3fMap() = (motion.inverse() * p.getVector3fMap().cast<double>()).cast<float>();
     moved.push_back(q);
   }
+  return moved;
+}
+
+TEST(Aligner, PlanarStepKeepsTheGuessTiltAndFindsYaw) {
+  // A cluttered scene (ground removed) and the same scene turned by 2 deg yaw and tilted by
+  // 1 deg: without estimate_tilt GICP solves x, y, z and yaw only - the roll and pitch stay the
+  // guess's (the floor levelled them); with it, PCL's 6-DoF step finds the tilt as well.
+  const auto scene = cluttered_surface_cloud();
+  const auto moved = seen_after(scene, pose_from_xyz_rpy(0.01, -0.01, 0, 0, 1.0 * M_PI / 180, 2.0 * M_PI / 180));
   for (bool tilt : {false, true}) {
     dodo::AlignerOptions o;
     o.remove_ground = false;
@@ -344,6 +378,30 @@ TEST(Aligner, PlanarStepKeepsTheGuessTiltAndFindsYaw) {
       EXPECT_NEAR(tilt_found, 1.0 * M_PI / 180, 0.2 * M_PI / 180);
     else
       EXPECT_LT(tilt_found, 1e-6);
+  }
+}
+
+TEST(Aligner, AGuessTooFarOffForTheCorrespondenceDistanceIsFoundByTheWideRetry) {
+  // A turn in place that slipped 10 deg: the boxes 1-2 m away sit 17-35 cm from where the guess
+  // puts them, beyond the 8 cm correspondence distance; GICP stops at -7 deg and the fit test
+  // refuses it.
+  const auto scene = cluttered_surface_cloud();
+  const auto moved = seen_after(scene, pose_from_xyz_rpy(0, 0, 0, 0, 0, 10.0 * M_PI / 180));
+  for (double retry : {0.0, 0.2}) {
+    dodo::AlignerOptions o;
+    o.remove_ground = false;
+    o.degeneracy_ratio = 0;
+    o.retry_correspondence_distance = retry;
+    dodo::Aligner aligner(o);
+    auto source = aligner.prepare(moved, 0), target = aligner.prepare(scene, 0);
+    const auto a = aligner.align(source, target, Pose3::Identity(), Eigen::Vector3d::Zero());
+    if (retry == 0) {
+      EXPECT_NE(a.failure, "") << "the normal basin already finds it: the test does not test the retry";
+      continue;
+    }
+    ASSERT_EQ(a.failure, "");
+    EXPECT_TRUE(a.retried);
+    EXPECT_NEAR(humanav::geometry::yaw_of(a.transform), 10.0 * M_PI / 180, 0.3 * M_PI / 180);
   }
 }
 
@@ -382,6 +440,9 @@ TEST(DepthOdometryOptions, AreValidated) {
   EXPECT_NE(dodo::validate(o), "");
   o = {};
   o.max_floor_change = -0.01;
+  EXPECT_NE(dodo::validate(o), "");
+  o = {};
+  o.max_jump_share_of_motion = -0.1;
   EXPECT_NE(dodo::validate(o), "");
 }
 

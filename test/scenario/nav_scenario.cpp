@@ -284,6 +284,7 @@ class Runner {
           r.odometry_drift = (t->translation() - o.translation()).head<2>().norm();
           r.odometry_yaw_drift = std::abs(humanav::geometry::normalize_angle(humanav::geometry::yaw_of(*t) - humanav::geometry::yaw_of(o)));
         }
+        log_estimate_error(*t, world, r);
       }
     }
     for (auto& s : heightmap_.take()) {
@@ -298,6 +299,20 @@ class Runner {
       else r.footstep_plans.push_back(std::move(plan));
     }
     return status_.take();
+  }
+
+  /// Each corrected pose's signed error against the truth (and odometry's beside it), so a run's
+  /// log shows at which stop the estimate went wrong.
+  void log_estimate_error(const humanav::geometry::Pose3& truth, const humanav::geometry::Pose3& estimate, const Result& r) const {
+    using humanav::geometry::normalize_angle;
+    using humanav::geometry::yaw_of;
+    const Eigen::Vector2d d = (estimate.translation() - truth.translation()).head<2>();
+    const double yaw_error = normalize_angle(yaw_of(estimate) - yaw_of(truth)) * 180.0 / M_PI;
+    const double odometry_yaw_error =
+        odom_at_estimate_ ? normalize_angle(yaw_of(*odom_anchor_ * *odom_at_estimate_) - yaw_of(truth)) * 180.0 / M_PI : NAN;
+    std::fprintf(stderr, "[nav_scenario] estimate %zu: truth (%.3f, %.3f, %.1f deg), error (%+.1f, %+.1f) cm, yaw %+.2f deg (odometry %+.2f deg)\n",
+                 r.errors.size(), truth.translation().x(), truth.translation().y(), yaw_of(truth) * 180.0 / M_PI, d.x() * 100,
+                 d.y() * 100, yaw_error, odometry_yaw_error);
   }
 
   /// The plan's special actions (and the T-step before them) in the world frame, to compare with

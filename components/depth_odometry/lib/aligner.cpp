@@ -145,6 +145,7 @@ std::string validate(const AlignerOptions& o) {
   if (!(o.voxel_size >= 0) || o.voxel_size > 0.5) return "voxel_size must be in [0, 0.5] m";
   if (o.k_correspondences < 5 || o.k_correspondences > 100) return "k_correspondences must be in [5, 100]";
   if (!(o.max_correspondence_distance > 0)) return "max_correspondence_distance must be positive";
+  if (!(o.retry_correspondence_distance >= 0)) return "retry_correspondence_distance must be >= 0 (0: no retry)";
   if (o.max_iterations < 1) return "max_iterations must be >= 1";
   if (!(o.transformation_epsilon > 0) || !(o.rotation_epsilon > 0)) return "epsilons must be positive";
   if (o.min_points < static_cast<size_t>(o.k_correspondences)) return "min_points must be >= k_correspondences";
@@ -315,6 +316,30 @@ PreparedCloud Aligner::merged(const std::vector<const PreparedCloud*>& clouds) {
   return out;
 }
 
+/// The result of the GICP run just done: its transform (degenerate directions kept at the guess),
+/// overlap and why it is not usable.
+void Aligner::finish(Cloud& aligned, const Cloud& source_local, const geometry::Pose3& local_guess,
+                     const geometry::Pose3& to_local, Alignment& a) {
+  auto& g = impl_->gicp;
+  a.converged = g.hasConverged();
+  a.transform = to_local.inverse() * geometry::Pose3(g.getFinalTransformation().cast<double>()) * to_local;
+  if (options_.degeneracy_ratio > 0 && a.converged && a.transform.matrix().allFinite()) {
+    const geometry::Pose3 local = remap_degenerate(aligned, local_guess, to_local * a.transform * to_local.inverse(), a);
+    a.transform = to_local.inverse() * local * to_local;
+    pcl::transformPointCloud(source_local, aligned, Eigen::Affine3f(local.matrix().cast<float>()));
+  }
+  measure_overlap(aligned, a);
+  if (!a.converged)
+    a.failure = "GICP did not converge";
+  else if (!a.transform.matrix().allFinite())
+    a.failure = "GICP returned a non-finite transform";
+  else if (a.overlap < options_.min_overlap || !(a.inlier_rms <= options_.max_inlier_rms))
+    a.failure = "GICP result does not fit: " + std::to_string(static_cast<int>(100 * a.overlap)) + " % of the points within " +
+                std::to_string(static_cast<int>(1000 * options_.inlier_distance)) + " mm of the previous cloud (need " +
+                std::to_string(static_cast<int>(100 * options_.min_overlap)) + " %), RMS " +
+                std::to_string(1000 * a.inlier_rms) + " mm";
+}
+
 Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geometry::Pose3& guess, const Eigen::Vector3d& centre) {
   Alignment a;
   const double t0 = thread_cpu_seconds();
@@ -334,28 +359,28 @@ Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geo
   if (source.covariances) g.setSourceCovariances(std::static_pointer_cast<Covariances>(source.covariances));
   g.setInputTarget(target_local);
   if (target.covariances) g.setTargetCovariances(std::static_pointer_cast<Covariances>(target.covariances));
+  const geometry::Pose3 local_guess = to_local * guess * to_local.inverse();
   Cloud aligned;
-  g.align(aligned, (to_local * guess * to_local.inverse()).matrix().cast<float>());
-  a.converged = g.hasConverged();
-  a.transform = to_local.inverse() * geometry::Pose3(g.getFinalTransformation().cast<double>()) * to_local;
+  g.align(aligned, local_guess.matrix().cast<float>());
   source.covariances = g.source_covariances();
-  if (options_.degeneracy_ratio > 0 && a.converged && a.transform.matrix().allFinite()) {
-    const geometry::Pose3 local = remap_degenerate(aligned, to_local * guess * to_local.inverse(),
-                                                   to_local * a.transform * to_local.inverse(), a);
-    a.transform = to_local.inverse() * local * to_local;
-    pcl::transformPointCloud(*source_local, aligned, Eigen::Affine3f(local.matrix().cast<float>()));
+  finish(aligned, *source_local, local_guess, to_local, a);
+  // A turn in place that slipped leaves the guess several degrees off: points 1.5 m away then sit
+  // beyond max_correspondence_distance of their match, and GICP stops in a wrong minimum. Again
+  // from the same guess with a wide basin, refined with the normal distance, judged alike.
+  if (!a.failure.empty() && options_.retry_correspondence_distance > options_.max_correspondence_distance) {
+    Alignment wide;
+    g.setMaxCorrespondenceDistance(options_.retry_correspondence_distance);
+    g.align(aligned, local_guess.matrix().cast<float>());
+    const Eigen::Matrix4f coarse = g.getFinalTransformation();
+    g.setMaxCorrespondenceDistance(options_.max_correspondence_distance);
+    if (g.hasConverged()) g.align(aligned, coarse);
+    finish(aligned, *source_local, local_guess, to_local, wide);
+    wide.retried = true;
+    if (wide.failure.empty()) a = wide;
+    else a.failure += "; again with " + std::to_string(static_cast<int>(100 * options_.retry_correspondence_distance)) +
+                      " cm correspondences: " + wide.failure;
   }
-  measure_overlap(aligned, a);
   a.seconds = thread_cpu_seconds() - t0;
-  if (!a.converged)
-    a.failure = "GICP did not converge";
-  else if (!a.transform.matrix().allFinite())
-    a.failure = "GICP returned a non-finite transform";
-  else if (a.overlap < options_.min_overlap || !(a.inlier_rms <= options_.max_inlier_rms))
-    a.failure = "GICP result does not fit: " + std::to_string(static_cast<int>(100 * a.overlap)) + " % of the points within " +
-                std::to_string(static_cast<int>(1000 * options_.inlier_distance)) + " mm of the previous cloud (need " +
-                std::to_string(static_cast<int>(100 * options_.min_overlap)) + " %), RMS " +
-                std::to_string(1000 * a.inlier_rms) + " mm";
   return a;
 }
 

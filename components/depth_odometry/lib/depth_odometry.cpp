@@ -15,6 +15,7 @@ std::string validate(const DepthOdometryOptions& o) {
   if (auto why = validate(o.height_edges); !why.empty()) return why;
   if (o.model_clouds < 1 || o.model_clouds > 20) return "model_clouds must be in [1, 20]";
   if (!(o.max_jump_translation > 0) || !(o.max_jump_rotation > 0)) return "max_jump_translation and max_jump_rotation must be positive";
+  if (!(o.max_jump_share_of_motion >= 0 && o.max_jump_share_of_motion <= 1)) return "max_jump_share_of_motion must be in [0, 1]";
   if (!(o.max_level_angle > 0)) return "max_level_angle must be positive";
   if (!(o.max_floor_change >= 0) || !(o.max_floor_below_sole > 0))
     return "max_floor_change must be non-negative and max_floor_below_sole positive";
@@ -33,13 +34,17 @@ DepthCloudOutcome DepthOdometry::add_cloud(int64_t stamp_ns, const std::string& 
   return out;
 }
 
-std::string DepthOdometry::jump_too_large(const geometry::Pose3& guess, const geometry::Pose3& result) const {
+std::string DepthOdometry::jump_too_large(const geometry::Pose3& guess, const geometry::Pose3& result,
+                                          const geometry::Pose3& odometry_motion) const {
   const geometry::Pose3 jump = geometry::relative(guess, result);
   const double t = jump.translation().norm(), r = geometry::rotation_angle(guess.linear(), result.linear());
-  if (t <= options_.max_jump_translation && r <= options_.max_jump_rotation) return "";
+  const double share = options_.max_jump_share_of_motion;
+  const double max_t = options_.max_jump_translation + share * odometry_motion.translation().norm();
+  const double max_r = options_.max_jump_rotation + share * geometry::rotation_angle(Eigen::Matrix3d::Identity(), odometry_motion.linear());
+  if (t <= max_t && r <= max_r) return "";
   char text[160];
   std::snprintf(text, sizeof text, "GICP moved the pose by %.1f cm and %.2f deg from odometry (bound %.1f cm, %.2f deg)",
-                100 * t, r * 180 / M_PI, 100 * options_.max_jump_translation, options_.max_jump_rotation * 180 / M_PI);
+                100 * t, r * 180 / M_PI, 100 * max_t, max_r * 180 / M_PI);
   return text;
 }
 
@@ -185,10 +190,13 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
     s.model_points = target.points->size();
     s.alignment = aligner_.align(prepared, target, guess, guess * cloud.torso_in_odom.translation());
     s.fallback = s.alignment.failure;
-    if (s.fallback.empty()) s.fallback = jump_too_large(guess * cloud.torso_in_odom, s.alignment.transform * cloud.torso_in_odom);
+    if (s.fallback.empty())
+      s.fallback = jump_too_large(guess * cloud.torso_in_odom, s.alignment.transform * cloud.torso_in_odom,
+                                  geometry::relative(previous_odometry_, cloud.torso_in_odom));
     s.aligned = s.fallback.empty();
   }
   previous_seen_ = true;
+  previous_odometry_ = cloud.torso_in_odom;
   correction_ = s.aligned ? s.alignment.transform : guess;
   if (level && !level_first) correction_ = levelled(correction_, prepared.ground_normal(), cloud, s.levelled);
   if (options_.hold_floor_height && below_sole) hold_floor(*below_sole, cloud, guess, s);

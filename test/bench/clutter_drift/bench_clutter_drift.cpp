@@ -37,7 +37,7 @@ Eigen::Vector3d step_position_error(const ClutterDriftResult& r, size_t i, human
 struct Summary {
   double depth_cm = NAN, depth_deg = NAN, odometry_cm = NAN, odometry_deg = NAN;
   double alignment_s = NAN, plain_s = NAN, heightmap_ms = NAN;
-  int aligned = 0, fallbacks = 0, edge_refined = 0;
+  int aligned = 0, fallbacks = 0, edge_refined = 0, retried = 0;
   // RMS over the stops of the error of the motion since the previous stop: less at the mercy of
   // errors cancelling than the endpoint drift.
   double step_yaw_rms_deg = NAN, step_xy_rms_cm = NAN;
@@ -60,6 +60,7 @@ Summary summarise(const ClutterDriftResult& r) {
     if (st.plain_alignment_s > 0) plain.push_back(st.plain_alignment_s);
     st.aligned ? ++s.aligned : ++s.fallbacks;
     s.edge_refined += st.edge_refined;
+    s.retried += st.retried;
   }
   for (const auto& st : r.stops) map.push_back(st.heightmap_ms);
   double yaw2 = 0, xy2 = 0;
@@ -124,8 +125,8 @@ void print_table(const ClutterDriftResult& r, const Summary& s) {
   std::printf("%-34s %10.1f\n", "heightmap floor error mm (p95 |e|)", e.floor_p95_abs_mm);
   std::printf("%-34s %10.2f\n", "heightmap cells > 2 cm too high %", e.too_high_pct);
   std::printf("%-34s %10.1f %10s\n", "bar width as mapped mm (median)", e.bar_width_mm, "40");
-  std::printf("walked %.2f m in %zu stops; %d aligned, %d fell back to odometry, %d refined by height edges; %u collisions, %u falls%s%s\n",
-              r.walked(), r.stops.size(), s.aligned, s.fallbacks, s.edge_refined, r.collisions, r.falls, r.error.empty() ? "" : "; COURSE FAILED: ",
+  std::printf("walked %.2f m in %zu stops; %d aligned (%d by the wide-basin retry), %d fell back to odometry, %d refined by height edges; %u collisions, %u falls%s%s\n",
+              r.walked(), r.stops.size(), s.aligned, s.retried, s.fallbacks, s.edge_refined, r.collisions, r.falls, r.error.empty() ? "" : "; COURSE FAILED: ",
               r.error.c_str());
 }
 
@@ -162,6 +163,8 @@ void write_json(const ClutterDriftResult& r, const Summary& s, const humanav::be
       << "  \"aligned_stops\": " << s.aligned << ",\n  \"fallback_stops\": " << s.fallbacks << ",\n"
       << "  \"height_edges\": " << (o.depth.height_edges.enabled ? "true" : "false") << ",\n"
       << "  \"height_edge_refined_stops\": " << s.edge_refined << ",\n"
+      << "  \"retry_correspondence_distance\": " << o.depth.aligner.retry_correspondence_distance << ",\n"
+      << "  \"retried_stops\": " << s.retried << ",\n"
       << "  \"collisions\": " << r.collisions << ",\n  \"falls\": " << r.falls << ",\n"
       << "  \"course_error\": \"" << r.error << "\",\n"
       << "  \"thesis\": {\"depth_cm_per_m\": 5.9, \"depth_deg_per_m\": 0.99, \"odometry_cm_per_m\": 15.3, "
@@ -241,6 +244,10 @@ int main(int argc, char** argv) {
   bool no_hold_floor = false;
   app.add_flag("--no-hold-floor", no_hold_floor, "leave the height to GICP and odometry (DepthOdometryOptions::hold_floor_height off)");
   bool no_height_edges = false;
+  app.add_option("--retry-distance", options.depth.aligner.retry_correspondence_distance,
+                 "a failed alignment runs again with this correspondence distance (AlignerOptions::retry_correspondence_distance; 0: off)");
+  app.add_option("--jump-share", options.depth.max_jump_share_of_motion,
+                 "the jump bounds grow by this share of odometry's motion (DepthOdometryOptions::max_jump_share_of_motion; 0: fixed)");
   app.add_flag("--no-height-edges", no_height_edges, "x, y and yaw that GICP leaves free stay odometry's (DepthOdometryOptions::height_edges off)");
   bool no_free_space = false;
   app.add_flag("--no-free-space", no_free_space, "the heightmap keeps cells that rays pass under (HeightFilterOptions::free_space_band 0)");

@@ -223,6 +223,7 @@ class Course {
     s.fallback = step.fallback;
     s.alignment_s = step.prepare_seconds + step.alignment.seconds + step.edges.seconds;
     s.edge_refined = !step.edge_refinement.isZero();
+    s.retried = step.aligned && step.alignment.retried;
     s.points = step.points;
     s.aligned_points = step.aligned_points;
     s.heightmap_ms = 1e3 * heightmap_.insert(c, step.correction).insert.seconds;

@@ -31,6 +31,7 @@ struct AlignerOptions {
   double voxel_size = 0.02;                  // m; 0: every point
   int k_correspondences = 20;                // neighbours per covariance (Segal et al.)
   double max_correspondence_distance = 0.08; // m
+  double retry_correspondence_distance = 0.2; // m: a failed alignment runs again from this wide basin (0: off)
   int max_iterations = 40;
   double transformation_epsilon = 1e-6;
   double rotation_epsilon = 2e-4;
@@ -76,6 +77,7 @@ struct Alignment {
   double inlier_rms = 0;                     // m, their RMS distance
   double seconds = 0;                        // thread CPU time of the alignment
   int degenerate_directions = 0;             // of x, y, z, yaw: kept at the guess (degeneracy_ratio)
+  bool retried = false;                      // the result of the wide-basin retry (retry_correspondence_distance)
   // The point-to-plane information of x, y and yaw at the solution (left increment about the
   // alignment's centre, target frame); zero when not computed (degeneracy_ratio 0).
   Eigen::Matrix3d planar_information = Eigen::Matrix3d::Zero();
@@ -110,6 +112,8 @@ class Aligner {
 
  private:
   void measure_overlap(const pcl::PointCloud<pcl::PointXYZ>& aligned, Alignment& a) const;
+  void finish(pcl::PointCloud<pcl::PointXYZ>& aligned, const pcl::PointCloud<pcl::PointXYZ>& source_local,
+              const geometry::Pose3& local_guess, const geometry::Pose3& to_local, Alignment& a);
   geometry::Pose3 remap_degenerate(const pcl::PointCloud<pcl::PointXYZ>& aligned, const geometry::Pose3& guess,
                                    const geometry::Pose3& result, Alignment& a) const;
   struct Impl;

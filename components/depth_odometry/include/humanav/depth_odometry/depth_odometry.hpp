@@ -35,6 +35,10 @@ struct DepthOdometryOptions {
   AlignerOptions aligner;
   double max_jump_translation = 0.06;          // m: a correction beyond this is a GICP failure
   double max_jump_rotation = 4.0 * M_PI / 180; // rad
+  // The bound grows by this share of odometry's motion since the previous cloud: a walking Nao
+  // loses a share of every stride and turn to slip (thesis 5.5.2; the simulator's ~11 % ± 3 %),
+  // so a 35 deg turn in place can be 6 deg off, which a fixed 4 deg bound refused as a failure.
+  double max_jump_share_of_motion = 0.2;
   bool level_with_floor = true;
   // true: with the robot's floor found, roll and pitch are the floor's - the guess is levelled
   // first and GICP solves x, y, z and yaw (AlignerOptions::estimate_tilt off there); on a narrow
@@ -122,7 +126,8 @@ class DepthOdometry {
   const DepthOdometryOptions& options() const { return options_; }
 
  private:
-  std::string jump_too_large(const geometry::Pose3& guess, const geometry::Pose3& result) const;
+  /// Why the result is no alignment but a GICP failure, or "": the bound grows with odometry's motion.
+  std::string jump_too_large(const geometry::Pose3& guess, const geometry::Pose3& result, const geometry::Pose3& odometry_motion) const;
   /// The correction `k` rotated about the stance sole so that the floor is level; `tilt` gets the angle removed.
   geometry::Pose3 levelled(const geometry::Pose3& k, const Eigen::Vector3d& floor_normal_in_odom, const CombinedCloud& cloud,
                            double& tilt) const;
@@ -150,6 +155,7 @@ class DepthOdometry {
   std::optional<PreparedCloud> target_;           // the last target (rebuilt when the model changes)
   bool target_with_other_ = false;
   bool previous_seen_ = false;
+  geometry::Pose3 previous_odometry_ = geometry::Pose3::Identity();   // torso_in_odom of the last cloud
   geometry::Pose3 correction_ = geometry::Pose3::Identity();
   std::optional<double> floor_height_;            // of the floor under the last stop's stance sole, corrected frame
   pcl::PointCloud<pcl::PointXYZ>::Ptr previous_raw_;   // the last combined cloud, corrected frame (height edges)
