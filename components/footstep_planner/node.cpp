@@ -49,6 +49,8 @@ fsp::PlannerOptions read_options(humanav::runtime::Params& p) {
                                             "m: footprint_margin for the lead and trail of a step-over");
   o.height_change_footprint_grow = p.get_in_range("height_change_footprint_margin", o.height_change_footprint_grow, 0.0, 0.05,
                                                   "m: footprint_margin for the lead and trail of a step-onto / step-down");
+  o.min_known_share = p.get_in_range("min_known_share", o.min_known_share, 0.0, 1.0,
+                                     "a footprint with fewer known cells than this share is judged as unknown (free, level)");
   return o;
 }
 

@@ -342,6 +342,29 @@ TEST(Planner, UnknownCellsAreFree) {
   EXPECT_FALSE(uses(r, ActionKind::t_step));
 }
 
+TEST(Planner, AFewScatteredCellsOfAFarViewCountAsUnknown) {
+  // Beyond x = 0.7 the map knows one cell in 20, each 1-2 cm below the floor (a far view over a
+  // drop): judged cell by cell the goal has 1 cm of relief and is refused.
+  TerrainMap map = TerrainMap::flat(1.4, 1.0, 0.004);
+  map.fill_box(0.7, 0, 1.4, 1.0, std::nanf(""));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> below(-0.02f, -0.01f);
+  for (int iy = 0; iy < map.height; ++iy)
+    for (int ix = map.cell_x(0.7) + 1; ix < map.width; ++ix)
+      if (rng() % 20 == 0) map.at(ix, iy) = below(rng);
+  for (double share : {0.0, 0.15}) {
+    PlannerOptions o;
+    o.min_known_share = share;
+    const auto r = FootstepPlanner(ActionSet::nao(), ihms(), o).plan(map, {0.3, 0.5, 0}, {1.1, 0.5, 0});
+    if (share == 0) {
+      EXPECT_EQ(r.status, PlanStatus::goal_invalid) << r.reason;
+      EXPECT_NE(r.reason.find("not flat"), std::string::npos) << r.reason;
+    } else {
+      ASSERT_TRUE(r.ok()) << r.reason;
+    }
+  }
+}
+
 TEST(Planner, MapChangeInvalidatesOnlyWhenThePlanIsAffected) {
   TerrainMap map = TerrainMap::flat(1.6, 1.2, 0.004);
   const FootstepPlanner planner(ActionSet::nao(), ihms(), PlannerOptions{});
@@ -563,10 +586,12 @@ TEST(Planner, ClimbsTheClutterCourseStepsUpAndDownWithTheBodyAwareHeuristic) {
   EXPECT_EQ(down, 2);
   EXPECT_FALSE(planner.check_plan(map, r).has_value());
   // every lead and trail of them keeps height_change_footprint_grow (2 cm) from the risers
-  for (const auto& step : r.steps())
-    if (changes_height(step.kind))
+  for (const auto& step : r.steps()) {
+    if (changes_height(step.kind)) {
       EXPECT_TRUE(footprint_support(map, step.pose, planner.limits(), 0.0195).flat(o.flatness))
           << kind_name(step.kind) << " at x " << step.pose.x;
+    }
+  }
 }
 
 TEST(Planner, TurnsSidewaysThroughTheClutterCoursePassage) {

@@ -286,5 +286,28 @@ TEST_F(Collisions, StepOntoWithTheWrongHeightIsAFall) {
   EXPECT_NE(e.status().reason.find("commanded 2.0 cm"), std::string::npos) << e.status().reason;
 }
 
+TEST_F(Collisions, AfterAStepOverTheNextStepsSlipSlidesTheTrailHeelIntoTheBar) {
+  // The gait never moves a resting heel back: with both heels 12 mm beyond the bar the next two
+  // steps lift the trail clear. Slip does: the next landing slides the robot back as a rigid body
+  // (stride loss of the 6 cm step, ~7 mm, plus noise; the step-over's own landings ~5 mm short), the
+  // trail's heel with it, into the bar behind it. This is what touched the bar on clutter_bar after
+  // step-overs (docs/navigation_in_clutter.md).
+  const Scene scene = scene_with({box_ahead("bar", 0.135, {0.06, 1.0, 0.06}, false)});
+  const double bar_far_x = 0.195, heel = 0.06, gap = 0.012;
+  for (bool slip : {false, true}) {
+    WalkingEngine e(exact, scene, slip ? WalkingParams{} : exact_params(), 1);
+    auto steps = cross_sequence(FootstepAction::over, 0.0, bar_far_x + heel + gap);
+    steps.push_back(step(Foot::right, 0.06, -0.095, 0));
+    steps.push_back(step(Foot::left, 0.06, 0.095, 0));
+    ASSERT_TRUE(e.command(command_of(steps)).accepted);
+    run_until_still(e);
+    EXPECT_FALSE(e.fallen()) << e.status().reason;
+    std::string contacts;
+    for (const auto& ev : e.take_events())
+      if (ev.kind == MotionEvent::Kind::collision) contacts += ev.text + "; ";
+    EXPECT_EQ(contacts, slip ? "l_ankle collided with bar; " : "") << (slip ? "with slip" : "without slip");
+  }
+}
+
 }  // namespace
 }  // namespace humanav::sim

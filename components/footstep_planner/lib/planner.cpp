@@ -84,10 +84,18 @@ std::array<Pose2, 2> FootstepPlanner::standing_soles(const Pose2& centre) {
   return {geometry::compose(centre, {0, -kHalfSeparation, 0}), geometry::compose(centre, {0, kHalfSeparation, 0})};
 }
 
+bool FootstepPlanner::too_sparse(const FootprintSupport& s, double grow, double resolution) const {
+  if (!(options_.min_known_share > 0) || s.known == 0) return false;
+  const double cells = (limits_.foot_length + 2 * grow) * (limits_.foot_width + 2 * grow) / (resolution * resolution);
+  return s.known < options_.min_known_share * cells;
+}
+
 std::optional<std::string> FootstepPlanner::standing_problem(const TerrainMap& map, const Pose2& centre, double* z) const {
   const auto [right, left] = standing_soles(centre);
-  const auto r = footprint_support(map, right, limits_, options_.footprint_grow);
-  const auto l = footprint_support(map, left, limits_, options_.footprint_grow);
+  auto r = footprint_support(map, right, limits_, options_.footprint_grow);
+  auto l = footprint_support(map, left, limits_, options_.footprint_grow);
+  if (too_sparse(r, options_.footprint_grow, map.resolution)) r.known = 0;
+  if (too_sparse(l, options_.footprint_grow, map.resolution)) l.known = 0;
   if (!r.flat(options_.flatness)) return "right footprint not flat (" + fmt_cm(r.top - r.bottom) + " of relief)";
   if (!l.flat(options_.flatness)) return "left footprint not flat (" + fmt_cm(l.top - l.bottom) + " of relief)";
   const double zr = r.known ? r.top : (l.known ? l.top : 0.0), zl = l.known ? l.top : zr;
@@ -242,6 +250,7 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
       s = footprint_support(map, sole, limits_, grow, &summary);
       if (cached) *cached = {static_cast<float>(s.top), static_cast<float>(s.bottom), s.known + 1};
     }
+    if (too_sparse(s, grow, map.resolution)) s.known = 0;   // unknown: free, level
     if (!s.flat(options_.flatness)) {
       if (why) bad = "footprint not flat (" + fmt_cm(s.top - s.bottom) + ")";
       return false;

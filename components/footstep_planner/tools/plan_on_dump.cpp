@@ -5,12 +5,15 @@
 //   humanav_fsp_plan_on_dump MAP --problem PROBLEM.txt [time_limit_s]
 //   humanav_fsp_plan_on_dump MAP start_x start_y start_yaw_deg goal_x goal_y goal_yaw_deg [time_limit_s]
 //   humanav_fsp_plan_on_dump MAP --probe sole_x sole_y sole_yaw_deg left|right
+// Options anywhere after MAP: --median R filters the map over (2R+1)^2 cells first, as the node
+// does (its written-down maps already are); --special-margin M sets special_footprint_margin (m).
 // Poses are in the map's frame (the odometry frame of a run). --probe prints, for the robot
 // standing on that stance sole with the other foot beside it, every action's landing or why it
 // is refused, and the same for the special actions after its T-step.
 #include <humanav/footstep_planner/ihm_generator.hpp>
 #include <humanav/footstep_planner/planner.hpp>
 #include <humanav/footstep_planner/problem_dump.hpp>
+#include <humanav/grid/height_grid.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -89,13 +92,27 @@ void print_heuristic_profile(const FootstepPlanner& planner, const TerrainMap& m
 int usage(const char* self) {
   std::cerr << "usage: " << self << " MAP --problem PROBLEM.txt [time_limit_s]\n"
             << "       " << self << " MAP start_x start_y start_yaw_deg goal_x goal_y goal_yaw_deg [time_limit_s]\n"
-            << "       " << self << " MAP --probe sole_x sole_y sole_yaw_deg left|right\n";
+            << "       " << self << " MAP --probe sole_x sole_y sole_yaw_deg left|right\n"
+            << "options: --median R (filter the map as the node does), --special-margin M (m)\n";
   return 2;
+}
+
+/// Removes "--name value" from argv; the value, or "" when absent.
+std::string take_option(int& argc, char** argv, const std::string& name) {
+  for (int i = 2; i + 1 < argc; ++i) {
+    if (argv[i] != name) continue;
+    const std::string value = argv[i + 1];
+    for (int j = i; j + 2 < argc; ++j) argv[j] = argv[j + 2];
+    argc -= 2;
+    return value;
+  }
+  return "";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  const std::string median = take_option(argc, argv, "--median"), special_margin = take_option(argc, argv, "--special-margin");
   if (argc < 3) return usage(argv[0]);
   const std::string mode = argv[2];
   std::string error;
@@ -104,7 +121,9 @@ int main(int argc, char** argv) {
     std::cerr << error << "\n";
     return 2;
   }
-  const TerrainMap map = TerrainMap::from(*grid);
+  const int median_radius = median.empty() ? 0 : std::atoi(median.c_str());
+  const TerrainMap map =
+      TerrainMap::from(median_radius > 0 ? humanav::grid::median_filtered(*grid, median_radius, 2 * median_radius + 1) : *grid);
   if (const auto bad = validate_terrain(map, {}); !bad.empty()) {
     std::cerr << "unusable heightmap: " << bad << "\n";
     return 2;
@@ -129,6 +148,7 @@ int main(int argc, char** argv) {
     return usage(argv[0]);
   }
   if (argc > time_arg && mode != "--probe") problem.options.time_limit = std::atof(argv[time_arg]);
+  if (!special_margin.empty()) problem.options.special_footprint_grow = std::atof(special_margin.c_str());
   ActionSet::Options actions;
   actions.level_tolerance = problem.level_tolerance;
   const IhmSet ihms = load_or_generate_ihms(default_ihm_cache_path());

@@ -34,6 +34,12 @@ struct PlannerOptions {
   // course a trail landed with its heel over the edge, 65 % supported, and the robot fell).
   // The treads (0.3 m) leave room for it; the bar's step-over window does not (special above).
   double height_change_footprint_grow = 0.02;
+  // A footprint of which the map knows less than this share of cells is judged as unknown (free,
+  // level; thesis 5.5): the few scattered cells a far view leaves beyond a drop are noise, 1-2 cm
+  // off the floor (clutter_steps: the goal 30 cm beyond the last riser, 2.2 m away, had 3-7 % of
+  // its cells known with 9 mm of relief, and was refused as "not flat" three times). Plans are
+  // checked again on every map update, and executed only after the views at a stop near them.
+  double min_known_share = 0.15;
   HeuristicKind heuristic = HeuristicKind::dijkstra;
   double initial_epsilon = 8.0;     // ARA* suboptimality bound of the first search (thesis 5.5.1)
   double time_limit = 5.0;          // s; <= 0: search until epsilon = 1 is done
@@ -119,6 +125,8 @@ class FootstepPlanner {
   const BodyCore& body_core() const { return body_core_; }
   /// Why the robot cannot stand with its centre at `centre` (nullopt: it can); `z` its height.
   std::optional<std::string> standing_problem(const TerrainMap& map, const Pose2& centre, double* z = nullptr) const;
+  /// Whether the map knows too little of the footprint `s` (grown by `grow`) to judge it (min_known_share).
+  bool too_sparse(const FootprintSupport& s, double grow, double resolution) const;
   static Pose2 centre_of(const FootState& s);
   /// The right and left soles of the robot standing with its centre at `centre` (5.3.1).
   static std::array<Pose2, 2> standing_soles(const Pose2& centre);
