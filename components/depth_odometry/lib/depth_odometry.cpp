@@ -34,6 +34,20 @@ DepthCloudOutcome DepthOdometry::add_cloud(int64_t stamp_ns, const std::string& 
   return out;
 }
 
+namespace {
+
+/// The correction from `guess` to `result` in the guess's torso frame: how a refused alignment
+/// would have moved the pose (compared with the truth in evaluations).
+std::string signed_jump(const geometry::Pose3& guess, const geometry::Pose3& result) {
+  const geometry::Pose3 jump = geometry::relative(guess, result);
+  char text[96];
+  std::snprintf(text, sizeof text, "x %+.1f cm, y %+.1f cm, yaw %+.2f deg", 100 * jump.translation().x(), 100 * jump.translation().y(),
+                geometry::yaw_of(jump) * 180 / M_PI);
+  return text;
+}
+
+}  // namespace
+
 std::string DepthOdometry::jump_too_large(const geometry::Pose3& guess, const geometry::Pose3& result,
                                           const geometry::Pose3& odometry_motion) const {
   const geometry::Pose3 jump = geometry::relative(guess, result);
@@ -190,6 +204,8 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
     s.model_points = target.points->size();
     s.alignment = aligner_.align(prepared, target, guess, guess * cloud.torso_in_odom.translation());
     s.fallback = s.alignment.failure;
+    if (!s.fallback.empty() && s.alignment.converged && s.alignment.transform.matrix().allFinite())
+      s.fallback += " (its result: " + signed_jump(guess * cloud.torso_in_odom, s.alignment.transform * cloud.torso_in_odom) + ")";
     if (s.fallback.empty())
       s.fallback = jump_too_large(guess * cloud.torso_in_odom, s.alignment.transform * cloud.torso_in_odom,
                                   geometry::relative(previous_odometry_, cloud.torso_in_odom));
