@@ -90,7 +90,7 @@ struct FootstepNode {
     // The controller takes |height| <= 5 mm as level (sim::ControllerLimits::height_tolerance:
     // map noise); a heightmap built on the robot is that noisy behind edges.
     actions.level_tolerance = level_tolerance =
-        c.params().get_in_range("level_tolerance", 0.005, 0.0, 0.02, "m of height difference a level step accepts");
+        c.params().get_in_range("level_tolerance", fsp::kCameraMapLevelTolerance, 0.0, 0.02, "m of height difference a level step accepts");
     planner = std::make_unique<fsp::FootstepPlanner>(fsp::ActionSet::nao(actions), ihms, options);
     // Hysteresis: a plan found on one map is kept unless a newer map makes one of its footprints
     // check_tolerance less flat than the planner allows. Each map update moves a footprint's relief by a millimetre or two
@@ -296,7 +296,7 @@ struct FootstepNode {
   int median_radius = 2;
   std::string failure_dump_dir;
   bool replan_when_invalid = true;
-  double level_tolerance = 0.005;
+  double level_tolerance = fsp::kCameraMapLevelTolerance;
   fsp::IhmSet ihms;
   std::unique_ptr<fsp::FootstepPlanner> planner, checker;   // checker: planner's checks with check_tolerance
   std::optional<fsp::TerrainMap> terrain;

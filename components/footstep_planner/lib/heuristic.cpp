@@ -9,11 +9,6 @@
 namespace humanav::footstep_planner {
 namespace {
 
-// The robot centre a state stands for: beside its stance sole (right stance: to the left).
-Pose2 centre_of(const Pose2& sole, Foot stance) {
-  return geometry::compose(sole, {0, stance == Foot::right ? kHalfSeparation : -kHalfSeparation, 0});
-}
-
 // Per action the heading change of the stance sole (plus half a 5 deg bin per snapped landing)
 // over its duration; a T-step only with the special action that must follow it.
 double max_turn_rate(const ActionSet& set) {
@@ -50,16 +45,16 @@ HeuristicParams HeuristicParams::for_actions(const ActionSet& set) {
   const double snap = 0.0075;
   double v = 0, min_macro_time = std::numeric_limits<double>::infinity();
   const Pose2 stance{};
-  const Pose2 c0 = centre_of(stance, Foot::right);
+  const Pose2 c0 = centre_beside(stance, Foot::right);
   for (const auto& a : set.actions()) {
     if (a.kind == ActionKind::planar || a.kind == ActionKind::t_step) {
       const Pose2 landing = geometry::compose(stance, mirrored_for(Foot::left, a.step));
-      const Pose2 c1 = centre_of(landing, Foot::left);
+      const Pose2 c1 = centre_beside(landing, Foot::left);
       v = std::max(v, (std::hypot(c1.x - c0.x, c1.y - c0.y) + snap) / a.duration);
     } else {
       const Pose2 lead = geometry::compose(stance, mirrored_for(Foot::left, a.lead));
       const Pose2 trail = geometry::compose(lead, mirrored_for(Foot::right, a.trail));
-      const Pose2 c1 = centre_of(trail, Foot::right);
+      const Pose2 c1 = centre_beside(trail, Foot::right);
       const double moved = std::hypot(c1.x - c0.x, c1.y - c0.y) + 2 * snap;
       v = std::max(v, moved / a.duration);
       if (set.t_step_index()) {
@@ -81,7 +76,7 @@ HeuristicParams HeuristicParams::for_actions(const ActionSet& set) {
       if (is_macro(a.kind)) {
         const Pose2 lead = geometry::compose(stance, mirrored_for(Foot::left, a.lead));
         const Pose2 trail = geometry::compose(lead, mirrored_for(Foot::right, a.trail));
-        const Pose2 c1 = centre_of(trail, Foot::right);
+        const Pose2 c1 = centre_beside(trail, Foot::right);
         max_progress = std::max(max_progress, std::hypot(c1.x - c0.x, c1.y - c0.y) + 0.2);   // + the T-step's
       }
     p.level_change_cost = std::max(0.0, min_macro_time * v - max_progress);

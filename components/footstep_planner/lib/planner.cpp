@@ -55,9 +55,7 @@ FootstepPlanner::FootstepPlanner(ActionSet actions, const IhmSet& ihms, PlannerO
   heuristic_.walk_and_jump = options_.walk_and_jump_heuristic;
 }
 
-Pose2 FootstepPlanner::centre_of(const FootState& s) {
-  return geometry::compose(s.sole, {0, s.stance == Foot::right ? kHalfSeparation : -kHalfSeparation, 0});
-}
+Pose2 FootstepPlanner::centre_of(const FootState& s) { return centre_beside(s.sole, s.stance); }
 
 std::optional<Pose2> FootstepPlanner::snap_within_limits(const Pose2& stance, Foot swing, const Pose2& outward,
                                                          ActionKind kind) const {

@@ -139,11 +139,11 @@ int main(int argc, char** argv) {
     problem = *read;
     time_arg = 4;
   } else if (mode == "--probe" && argc >= 7) {
-    problem.level_tolerance = 0.005;   // the node's default
+    problem.level_tolerance = kCameraMapLevelTolerance;
   } else if (argc >= 8) {
     problem.start = {std::atof(argv[2]), std::atof(argv[3]), std::atof(argv[4]) * kDeg};
     problem.goal = {std::atof(argv[5]), std::atof(argv[6]), std::atof(argv[7]) * kDeg};
-    problem.level_tolerance = 0.005;
+    problem.level_tolerance = kCameraMapLevelTolerance;
   } else {
     return usage(argv[0]);
   }

@@ -66,6 +66,14 @@ struct Action {
 /// is half of it beside either sole.
 inline constexpr double kStandingSeparation = 0.095;
 inline constexpr double kHalfSeparation = kStandingSeparation / 2;
+/// The level tolerance on camera-built maps: the footstep_planner node's default (the
+/// controller's own tolerance for map noise), which offline replays of its problems use too.
+inline constexpr double kCameraMapLevelTolerance = 0.005;
+
+/// The robot centre a state stands for: beside its stance sole (right stance: to the left).
+inline Pose2 centre_beside(const Pose2& sole, Foot stance) {
+  return geometry::compose(sole, {0, stance == Foot::right ? kHalfSeparation : -kHalfSeparation, 0});
+}
 
 /// The controller's limits per action (docs/walking.md "Action set and controller limits"): the
 /// Nao's robot::NaoStepLimits, which sim::ControllerLimits uses too, so that the planner needs no
