@@ -203,12 +203,11 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
     PreparedCloud& target = target_for(cloud.head_pitch, s.model_clouds);
     s.model_points = target.points->size();
     s.alignment = aligner_.align(prepared, target, guess, guess * cloud.torso_in_odom.translation());
+    const geometry::Pose3 guessed = guess * cloud.torso_in_odom, found = s.alignment.transform * cloud.torso_in_odom;
     s.fallback = s.alignment.failure;
     if (!s.fallback.empty() && s.alignment.converged && s.alignment.transform.matrix().allFinite())
-      s.fallback += " (its result: " + signed_jump(guess * cloud.torso_in_odom, s.alignment.transform * cloud.torso_in_odom) + ")";
-    if (s.fallback.empty())
-      s.fallback = jump_too_large(guess * cloud.torso_in_odom, s.alignment.transform * cloud.torso_in_odom,
-                                  geometry::relative(previous_odometry_, cloud.torso_in_odom));
+      s.fallback += " (its result: " + signed_jump(guessed, found) + ")";
+    if (s.fallback.empty()) s.fallback = jump_too_large(guessed, found, geometry::relative(previous_odometry_, cloud.torso_in_odom));
     s.aligned = s.fallback.empty();
   }
   previous_seen_ = true;

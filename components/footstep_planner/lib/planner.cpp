@@ -1,6 +1,6 @@
 #include <humanav/footstep_planner/planner.hpp>
-#include <humanav/process/cpu_time.hpp>
 #include <humanav/footstep_planner/start_pose.hpp>
+#include <humanav/process/cpu_time.hpp>
 
 #include <algorithm>
 #include <chrono>

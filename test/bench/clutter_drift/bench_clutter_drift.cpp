@@ -244,11 +244,11 @@ int main(int argc, char** argv) {
   bool no_hold_floor = false;
   app.add_flag("--no-hold-floor", no_hold_floor, "leave the height to GICP and odometry (DepthOdometryOptions::hold_floor_height off)");
   bool no_height_edges = false;
+  app.add_flag("--no-height-edges", no_height_edges, "x, y and yaw that GICP leaves free stay odometry's (DepthOdometryOptions::height_edges off)");
   app.add_option("--retry-distance", options.depth.aligner.retry_correspondence_distance,
                  "a failed alignment runs again with this correspondence distance (AlignerOptions::retry_correspondence_distance; 0: off)");
   app.add_option("--jump-share", options.depth.max_jump_share_of_motion,
                  "the jump bounds grow by this share of odometry's motion (DepthOdometryOptions::max_jump_share_of_motion; 0: fixed)");
-  app.add_flag("--no-height-edges", no_height_edges, "x, y and yaw that GICP leaves free stay odometry's (DepthOdometryOptions::height_edges off)");
   bool no_free_space = false;
   app.add_flag("--no-free-space", no_free_space, "the heightmap keeps cells that rays pass under (HeightFilterOptions::free_space_band 0)");
   CLI11_PARSE(app, argc, argv);
