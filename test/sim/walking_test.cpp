@@ -100,6 +100,25 @@ TEST_F(Walking, AcceptsAndExecutesTheTwelveReferenceStepsForBothFeet) {
     }
 }
 
+TEST_F(Walking, AStepOverFollowsATStepSentAloneAfterTheRobotCameToRest) {
+  // The navigator sends the T-step alone, takes its views, then sends the special action. The
+  // settle after the T kept the T's crouch: standing up in the T posture stretched the stance hip
+  // to its limit, and the exact robot's step-over was "not reachable at 0 % of the motion".
+  WalkingEngine e(exact, scene, exact_params());
+  ASSERT_TRUE(e.command(command_of({step(Foot::left, 0.05, 0.11, M_PI / 2, FootstepAction::t_step)})).accepted);
+  run_until_still(e);
+  const double torso_z = e.torso_pose().translation().z();
+  const auto result = e.command(command_of({step(Foot::right, -0.11, -0.22, -M_PI / 2, FootstepAction::over),
+                                            step(Foot::left, 0.02, 0.095, 0, FootstepAction::over)},
+                                           2));
+  ASSERT_TRUE(result.accepted) << result.reason;
+  run_until_still(e);
+  EXPECT_EQ(e.status().state, WalkState::done);
+  EXPECT_FALSE(e.fallen());
+  EXPECT_LT(e.max_ik_error(), 0.003);   // standing up in the T: 15 mm
+  EXPECT_GT(e.torso_pose().translation().z(), torso_z + 0.02);   // up again after the special action
+}
+
 TEST_F(Walking, RejectsJointTargetsOutsideTheLimitsNamingTheJoint) {
   WalkingEngine e(exact, scene, exact_params());
   const Pose3 start = e.torso_pose();

@@ -154,7 +154,13 @@ GaitPhase plan_settle(const GaitState& state, const GaitParams& params) {
   p.stance = state.stance;
   p.swing_start = p.swing_end = state.other_sole;
   p.base_start = state.torso_base;
-  p.base_end = double_support_torso(state.other_sole, params.torso_height);
+  // Centred over the feet, at most as low as the T-step crouches: its crouch stays, because the
+  // special action that follows starts from it (standing up in the T posture stretched the stance
+  // hip to its limit, and the step-over's first instant was out of reach for the exact robot).
+  // Legs posed higher by a joint trajectory come down to the walking height.
+  const double now = state.torso_base.translation().z() - std::min(0.0, state.other_sole.translation().z());
+  const double height = std::clamp(now, params.torso_height + params.t_step.torso_height_offset, params.torso_height);
+  p.base_end = double_support_torso(state.other_sole, height);
   p.sway_start = state.sway;
   p.arm_start = state.arm;
   p.spread_start = state.arm_spread;
