@@ -163,7 +163,7 @@ TEST(TStep, TheTurningFootSwingsLittleBeyondWhereItsToesStartedAndStaysOffTheSta
 TEST_F(Collisions, StepOverTheSixCentimetreBarAfterATStep) {
   const Scene scene = scene_with({box_ahead("bar", 0.135, {0.06, 1.0, 0.06}, false)});
   for (uint64_t seed : {1, 2, 3}) {
-    WalkingEngine e(exact, scene, WalkingParams{}, seed);
+    WalkingParams wp;  WalkingEngine e(exact, scene, wp, seed);
     auto result = e.command(command_of(cross_sequence(FootstepAction::over, 0.0, 0.27)));
     ASSERT_TRUE(result.accepted) << result.reason;
     run_until_still(e);
@@ -286,26 +286,37 @@ TEST_F(Collisions, StepOntoWithTheWrongHeightIsAFall) {
   EXPECT_NE(e.status().reason.find("commanded 2.0 cm"), std::string::npos) << e.status().reason;
 }
 
-TEST_F(Collisions, AfterAStepOverTheNextStepsSlipSlidesTheTrailHeelIntoTheBar) {
-  // The gait never moves a resting heel back: with both heels 12 mm beyond the bar the next two
-  // steps lift the trail clear. Slip does: the next landing slides the robot back as a rigid body
-  // (stride loss of the 6 cm step, ~7 mm, plus noise; the step-over's own landings ~5 mm short), the
-  // trail's heel with it, into the bar behind it. This is what touched the bar on clutter_bar after
-  // step-overs (docs/navigation_in_clutter.md).
+TEST_F(Collisions, ATrailLandedAheadOfTheLeadKeepsItsHeelOffTheBarWhenTheNextStepSlips) {
+  // The gait never moves a resting heel back; slip does: the next landing slides the robot back as
+  // a rigid body (stride loss of the 6 cm step, ~7 mm, plus noise), the trail's heel with it. With
+  // the lead's heel 8 mm beyond the bar (what its 22 cm reach leaves, docs/navigation_in_clutter.md)
+  // a trail landed beside it slid into the bar on most seeds; the planner's step-over lands the
+  // trail 2 cm ahead (footstep_planner/actions.cpp). The lead is aimed from where the T foot
+  // really stands, as the navigator aims it from the measured T.
   const Scene scene = scene_with({box_ahead("bar", 0.135, {0.06, 1.0, 0.06}, false)});
-  const double bar_far_x = 0.195, heel = 0.06, gap = 0.012;
-  for (bool slip : {false, true}) {
-    WalkingEngine e(exact, scene, slip ? WalkingParams{} : exact_params(), 1);
-    auto steps = cross_sequence(FootstepAction::over, 0.0, bar_far_x + heel + gap);
-    steps.push_back(step(Foot::right, 0.06, -0.095, 0));
-    steps.push_back(step(Foot::left, 0.06, 0.095, 0));
-    ASSERT_TRUE(e.command(command_of(steps)).accepted);
-    run_until_still(e);
-    EXPECT_FALSE(e.fallen()) << e.status().reason;
-    std::string contacts;
-    for (const auto& ev : e.take_events())
-      if (ev.kind == MotionEvent::Kind::collision) contacts += ev.text + "; ";
-    EXPECT_EQ(contacts, slip ? "l_ankle collided with bar; " : "") << (slip ? "with slip" : "without slip");
+  const double bar_far_x = 0.195, heel = 0.06, gap = 0.008, lead_x = bar_far_x + heel + gap;
+  const Pose2 right0{0, -0.0475, 0}, left_t{0.05, 0.0625, M_PI / 2}, right1{lead_x, -0.0475, 0};
+  for (double trail_ahead : {0.0, 0.02}) {
+    int runs = 0, touched = 0;
+    for (uint64_t seed = 1; seed <= 20; ++seed) {
+      WalkingEngine e(exact, scene, WalkingParams{}, seed);
+      ASSERT_TRUE(e.command(command_of({step_between(Foot::left, right0, left_t, FootstepAction::t_step)})).accepted);
+      run_until_still(e);
+      const Pose2 t_foot = geometry::to_pose2(e.sole_pose(Foot::left));
+      const Pose2 left1{lead_x + trail_ahead, 0.0475, 0};
+      const auto result = e.command(command_of({step_between(Foot::right, t_foot, right1, FootstepAction::over),
+                                                step_between(Foot::left, right1, left1, FootstepAction::over),
+                                                step(Foot::right, 0.06, -0.095, 0), step(Foot::left, 0.06, 0.095, 0)},
+                                               2));
+      if (!result.accepted) continue;   // the T landed too far back for the lead's reach (the navigator re-plans)
+      ++runs;
+      run_until_still(e);
+      EXPECT_FALSE(e.fallen()) << e.status().reason;
+      touched += e.counters().world_collisions > 0;
+    }
+    EXPECT_GE(runs, 12);
+    if (trail_ahead == 0) EXPECT_GE(touched, runs / 2) << "trail beside the lead";
+    else EXPECT_EQ(touched, 0) << "trail " << trail_ahead << " m ahead of the lead";
   }
 }
 

@@ -343,13 +343,21 @@ IhmSet generate_ihms(const ActionSet& full, const IhmGeneratorOptions& o,
     for (Context c : {Context::together, Context::forward, Context::backward}) {
       std::vector<float> acc;
       SweepGrid shape(o);
-      std::vector<std::optional<int>> predecessors;
+      // Where the previous step left the swing foot: standing, a planar step, or a special
+      // action's trail (which lands from the lead as a planar step would).
+      std::vector<std::optional<Pose2>> predecessors;
       if (c == Context::together) predecessors.push_back(std::nullopt);
-      for (const auto& p : full.actions())
-        if (p.kind == ActionKind::planar && ActionSet::context_after(p) == c) predecessors.push_back(p.index);
+      for (const auto& p : full.actions()) {
+        if (p.kind == ActionKind::t_step || ActionSet::context_after(p) != c) continue;
+        const Pose2 landed = p.kind == ActionKind::planar ? p.step : p.trail;
+        const bool known = std::any_of(predecessors.begin(), predecessors.end(), [&](const auto& q) {
+          return q && q->x == landed.x && q->y == landed.y && q->theta == landed.theta;
+        });
+        if (!known) predecessors.push_back(landed);
+      }
       for (const auto& p : predecessors) {
         Animation anim;
-        if (p) anim.steps.push_back(engine_step(Foot::right, full[*p].step, ActionKind::planar));
+        if (p) anim.steps.push_back(engine_step(Foot::right, *p, ActionKind::planar));
         anim.first = static_cast<int>(anim.steps.size());
         anim.steps.push_back(engine_step(Foot::left, a.step, a.kind));
         anim.last = static_cast<int>(anim.steps.size());
@@ -416,6 +424,7 @@ uint64_t motion_fingerprint(const IhmGeneratorOptions& o) {
   const sim::GaitState standing = sim::standing_state(Foot::right, gait);
   const ActionSet actions = ActionSet::nao();
   for (const Action& a : actions.actions()) {
+    for (double v : {a.trail.x, a.trail.y, a.trail.theta}) mix(v, 1e-6);   // where special actions leave the feet
     const bool special = a.kind != ActionKind::planar && a.kind != ActionKind::t_step;
     const auto phase = sim::plan_step(standing, engine_step(Foot::left, special ? a.lead : a.step, a.kind, a.dz_max), true, true, gait);
     for (int k = 0; k <= 15; ++k) {

@@ -296,7 +296,7 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
   const InverseHeightmap* ihm = ihms_.find({index, Context::t_posture, height_bin(a.kind, dz)});
   if (!ihm) return fail([] { return std::string("no inverse heightmap"); });
   if (check_body && body_collides(*ihm)) return fail([] { return std::string("body collides (eq. 5.5)"); });
-  out.to = {trail, from.stance, Context::together, z_trail};
+  out.to = {trail, from.stance, ActionSet::context_after(a), z_trail};
   out.dz = dz;
   return true;
 }

@@ -221,9 +221,12 @@ int main(int argc, char** argv) {
   ActionSet::Options planar_opts;
   planar_opts.planar_only = true;
 
-  // optimal costs cached per seed: "map problem status cost"
+  // optimal costs cached per seed and robot motion: "map problem cost". The motion fingerprint
+  // (actions, gait, IHM options) is part of the name: a changed action set has other optima.
+  char motion[17];
+  std::snprintf(motion, sizeof motion, "%016llx", static_cast<unsigned long long>(ihms.motion()));
   const std::string optimal_path = cache_dir + "/footsteps_optimal_seed" + std::to_string(seed) + "_" +
-                                   std::to_string(maps) + "x" + std::to_string(problems) + ".txt";
+                                   std::to_string(maps) + "x" + std::to_string(problems) + "_" + motion + ".txt";
   std::map<std::pair<int, int>, double> optimal;
   {
     std::ifstream in(optimal_path);
