@@ -191,6 +191,11 @@ struct FootstepNode {
     update_start();
   }
 
+  std::string pose_topic() const {
+    return pose_source == "localization" ? std::string(topics::localization_pose.name)
+                                         : std::string(topics::depth_odometry_pose.name) + " with odometry";
+  }
+
   /// The robot's centre for planning: beside the corrected stance sole (thesis 5.3.1: plans start
   /// from the stance foot; the executor squares the other foot up beside it before it asks).
   void update_start() {
@@ -204,7 +209,14 @@ struct FootstepNode {
   }
 
   void replan(const char* trigger) {
-    if (!goal || !terrain || !pose) return;
+    if (!goal) return;
+    if (!terrain || !pose) {
+      if (waiting_noted_for != goal_id)
+        component.log().info("goal {}: waiting for {} before planning", goal_id,
+                             !terrain ? "a heightmap" : "a pose (" + pose_topic() + ")");
+      waiting_noted_for = goal_id;
+      return;
+    }
     // Unknown is free (thesis 5.5): a start or goal beyond the cells seen so far gets unknown cells.
     const double margin = 0.5;
     const double x0 = std::min(pose->x, goal->x) - margin, x1 = std::max(pose->x, goal->x) + margin;
@@ -297,6 +309,7 @@ struct FootstepNode {
   std::string failure_dump_dir;
   bool replan_when_invalid = true;
   double level_tolerance = fsp::kCameraMapLevelTolerance;
+  uint32_t waiting_noted_for = 0;   // the goal whose wait for a map or pose was logged
   fsp::IhmSet ihms;
   std::unique_ptr<fsp::FootstepPlanner> planner, checker;   // checker: planner's checks with check_tolerance
   std::optional<fsp::TerrainMap> terrain;

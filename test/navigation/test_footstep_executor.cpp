@@ -445,19 +445,36 @@ TEST(FootstepExecutor, FailsWithTheReason) {
   }
 }
 
-TEST(FootstepExecutor, AnUnansweredPlanRequestIsSentAgainWithTheSameId) {
-  // plan/footstep_goal is volatile: a planner that was still starting up never saw the request.
+TEST(FootstepExecutor, AnUnansweredPlanRequestIsAskedAgainAfterANewLook) {
+  // plan/footstep_goal is volatile: a planner that started after the stop never saw the request,
+  // nor the stop's depth_odometry pose it plans from (clutter_bar seed 1 timed out so, waiting).
   Harness h;
   h.handle(h.executor.on_goal(goal_at(0.4)));
   h.run(6.0);
   ASSERT_EQ(h.requests.size(), 1u);
+  const size_t heads = h.heads.size();
   h.run(nav::FootstepExecutorOptions{}.plan_retry_s + 0.1);
-  ASSERT_EQ(h.requests.size(), 2u);
-  EXPECT_EQ(h.requests[1].id, h.requests[0].id);
   ASSERT_FALSE(h.notes.empty());
-  EXPECT_NE(h.notes.back().find("asked again"), std::string::npos) << h.notes.back();
+  EXPECT_NE(h.notes.back().find("looking again"), std::string::npos) << h.notes.back();
+  EXPECT_EQ(h.requests.size(), 1u);   // not before the new views
+  h.run(6.0);
+  EXPECT_GT(h.heads.size(), heads + 2);
+  ASSERT_EQ(h.requests.size(), 2u);
+  EXPECT_NE(h.requests[1].id, h.requests[0].id);
+  h.handle(h.executor.on_plan(h.requests[0].id, straight_plan(6)));   // too late: nobody waits for it
+  EXPECT_TRUE(h.commands.empty());
   h.handle(h.executor.on_plan(h.requests[1].id, straight_plan(6)));
   EXPECT_FALSE(h.commands.empty());
+}
+
+TEST(FootstepExecutor, APlannerThatNeverAnswersFailsTheGoalAfterThePlanTimeout) {
+  Harness h;
+  h.handle(h.executor.on_goal(goal_at(0.4)));
+  h.run(6.0);
+  h.run(nav::FootstepExecutorOptions{}.plan_timeout_s + 1.0);
+  EXPECT_GE(h.requests.size(), 3u);
+  EXPECT_EQ(h.executor.status().state, nav::NavState::failed);
+  EXPECT_NE(h.executor.status().reason.find("no footstep plan within 30 s"), std::string::npos) << h.executor.status().reason;
 }
 
 TEST(FootstepExecutor, AnEmptyPlanThatWasFoundMeansAtTheGoal) {

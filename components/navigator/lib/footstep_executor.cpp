@@ -99,6 +99,7 @@ ExecutorOutput FootstepExecutor::on_goal(const GoalSpec& goal, const std::string
   plan_.clear();
   next_ = 0;
   plan_failures_ = unusable_plans_ = 0;
+  unanswered_since_ns_ = -1;
   invalidated_.clear();
   if (!invalid.empty()) return fail("goal refused: " + invalid);
   if (phase_ == Phase::walking) {   // the running chunk finishes first; then the new goal is planned
@@ -209,12 +210,15 @@ ExecutorOutput FootstepExecutor::tick(int64_t now_ns) {
       return decide(std::move(out));
     }
     case Phase::requesting:
-      if (in_phase > o.plan_timeout_s) return fail("no footstep plan within " + std::to_string(static_cast<int>(o.plan_timeout_s)) + " s");
+      if (1e-9 * static_cast<double>(now_ns_ - unanswered_since_ns_) > o.plan_timeout_s)
+        return fail("no footstep plan within " + std::to_string(static_cast<int>(o.plan_timeout_s)) + " s");
       if (1e-9 * static_cast<double>(now_ns_ - request_sent_ns_) >= o.plan_retry_s) {
-        request_sent_ns_ = now_ns_;
-        out.request = PlanRequest{pending_request_, goal_.pose, goal_.position_tolerance, goal_.yaw_tolerance};
+        // A planner that started after this stop missed the request (plan/footstep_goal is
+        // volatile) and the stop's depth_odometry pose it plans from: a new stop gives it both.
         out.notes.push_back("no answer to plan request " + std::to_string(pending_request_) + " within " +
-                            std::to_string(static_cast<int>(o.plan_retry_s)) + " s: asked again (is footstep_planner running?)");
+                            std::to_string(static_cast<int>(o.plan_retry_s)) +
+                            " s: looking again, then asking again (is footstep_planner running?)");
+        return start_looking(set_state(status_.state, "no answer from the footstep planner: looking again", std::move(out)));
       }
       return out;
     case Phase::walking:
@@ -305,6 +309,7 @@ ExecutorOutput FootstepExecutor::request_plan(ExecutorOutput out) {
   phase_since_ns_ = now_ns_;
   pending_request_ = ++request_id_;
   request_sent_ns_ = now_ns_;
+  if (unanswered_since_ns_ < 0) unanswered_since_ns_ = now_ns_;
   out.request = PlanRequest{pending_request_, goal_.pose, goal_.position_tolerance, goal_.yaw_tolerance};
   return set_state(status_.replans > 0 ? NavState::replanning : NavState::planning, "waiting for the footstep plan", std::move(out));
 }
@@ -401,6 +406,7 @@ ExecutorOutput FootstepExecutor::on_plan(uint32_t request_id, std::vector<PlanSt
     return {};
   }
   ExecutorOutput out;
+  unanswered_since_ns_ = -1;
   if (found && steps.empty()) {   // the planner finds the robot within the goal's tolerance
     phase_ = Phase::done;
     out.head = head(0, options_.return_s);

@@ -76,8 +76,9 @@ struct FootstepExecutorOptions {
   double turn_s = 0.6, hold_s = 0.8, sweep_s = 1.0, return_s = 0.5;   // head motion and view times
   double update_timeout_s = 4.0;                 // after the views: wait this long for depth_odometry + heightmap
   double plan_timeout_s = 30.0;                  // for the planner's answer
-  // Unanswered this long, the request is sent again (the same id): plan/footstep_goal is volatile,
-  // and a planner still starting up (its inverse heightmaps: ~10 s without the cache) missed it.
+  // Unanswered this long, the robot looks again and asks again (a new id): plan/footstep_goal is
+  // volatile, and a planner still starting up (its inverse heightmaps: ~10 s without the cache)
+  // missed the request and the stop's depth_odometry pose. plan_timeout_s counts from the first.
   double plan_retry_s = 10.0;
   double walk_timeout_s = 40.0;                  // for a chunk
   double max_deviation = 0.03;                   // m, stance sole vs plan before planar steps ...
@@ -179,7 +180,8 @@ class FootstepExecutor {
   GoalSpec goal_;
   Phase phase_ = Phase::idle;
   int64_t now_ns_ = 0, phase_since_ns_ = 0;
-  int64_t request_sent_ns_ = 0;   // when the pending plan request was last sent
+  int64_t request_sent_ns_ = 0;   // when the pending plan request was sent
+  int64_t unanswered_since_ns_ = -1;   // the first plan request of those not answered yet (-1: none)
   int look_stage_ = 0;
   double look_yaw_ = 0;                // centre of the current views
   double look_pitch_ = 0;              // head pitch of the current views
