@@ -45,12 +45,12 @@ echo "== drift course (bench clutter_drift, seed $seed)"
   for f in "${runs[@]}"; do [ -f "$f" ] && { printf '%s' "$sep"; cat "$f"; sep=","; }; done
   echo "], \"drift_course\": $(cat "$OUT/drift_seed${seed}.json" 2>/dev/null || echo null)}"
 } > "$ROOT/bench-results/clutter.json"
-printf '\n%-18s %-8s %-10s %-6s %-8s %-14s %-14s\n' scenario reached collisions falls replans "depth cm/m deg/m" "odom cm/m deg/m"
+printf '\n%-18s %-8s %-10s %-6s %-6s %-8s %-14s %-14s\n' scenario reached collisions self falls replans "depth cm/m deg/m" "odom cm/m deg/m"
 for f in "${runs[@]}"; do
   [ -f "$f" ] || continue
   get() { sed -n "s/.*\"$1\": \([^,]*\),*/\1/p" "$f" | head -1; }
-  printf '%-18s %-8s %-10s %-6s %-8s %-14s %-14s\n' "$(get scenario | tr -d '"')" "$(get reached_goal)" "$(get body_collisions)" \
-    "$(get falls)" "$(get replans)" "$(get depth_odometry_drift_cm_per_m) $(get depth_odometry_drift_deg_per_m)" \
+  printf '%-18s %-8s %-10s %-6s %-6s %-8s %-14s %-14s\n' "$(get scenario | tr -d '"')" "$(get reached_goal)" "$(get body_collisions)" \
+    "$(get self_collisions)" "$(get falls)" "$(get replans)" "$(get depth_odometry_drift_cm_per_m) $(get depth_odometry_drift_deg_per_m)" \
     "$(get odometry_drift_cm_per_m) $(get odometry_drift_deg_per_m)"
 done
 echo "wrote $ROOT/bench-results/clutter.json and $OUT/*.png (heightmap, footstep plans, trajectories)"

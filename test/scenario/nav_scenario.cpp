@@ -202,6 +202,7 @@ struct Result {
   std::vector<std::string> goal_outcomes;   // per goal: succeeded / failed: reason / timeout
   uint32_t goals_reached = 0;
   uint32_t collisions_start = 0, collisions_end = 0, falls_start = 0, falls_end = 0, replans = 0;
+  uint32_t self_collisions_start = 0, self_collisions_end = 0;   // link against link of the robot
   std::vector<double> errors;   // horizontal, per estimate while navigating
   std::vector<Eigen::Vector2d> truth, estimate, odometry;   // world frame
   // clutter: the final drift of the estimate and of odometry (horizontal m, yaw rad), the plans
@@ -235,9 +236,13 @@ class Runner {
       const auto pose = msg::to_pose3(s.data->torso);
       gt_.poses[s.data->header.stamp_ns] = pose;
       while (gt_.poses.size() > 4000) gt_.poses.erase(gt_.poses.begin());
-      if (!have_truth_) r.collisions_start = s.data->collisions_total, r.falls_start = s.data->falls_total;
+      if (!have_truth_) {
+        r.collisions_start = s.data->collisions_total, r.falls_start = s.data->falls_total;
+        r.self_collisions_start = s.data->self_collisions_total;
+      }
       have_truth_ = true;
       r.collisions_end = s.data->collisions_total;
+      r.self_collisions_end = s.data->self_collisions_total;
       r.falls_end = s.data->falls_total;
       r.last_event = std::string(msg::view(s.data->last_event));
       sim_now_s_ = 1e-9 * static_cast<double>(s.data->header.stamp_ns);
@@ -490,6 +495,7 @@ void write_json(const std::string& path, const std::string& name, const std::str
     << ",\n  \"reached_goal\": " << (r.goals_reached == s.goals.size() ? "true" : "false")
     << ",\n  \"goals\": " << s.goals.size() << ",\n  \"goals_reached\": " << r.goals_reached
     << ",\n  \"body_collisions\": " << (r.collisions_end - r.collisions_start)
+    << ",\n  \"self_collisions\": " << (r.self_collisions_end - r.self_collisions_start)
     << ",\n  \"falls\": " << (r.falls_end - r.falls_start) << ",\n  \"replans\": " << r.replans
     << ",\n  \"localization_error_mean_m\": " << (r.errors.empty() ? "null" : fmt(mean))
     << ",\n  \"localization_error_max_m\": " << (r.errors.empty() ? "null" : fmt(max))
@@ -664,6 +670,7 @@ int main(int argc, char** argv) {
   if (!r.errors.empty()) mean /= static_cast<double>(r.errors.size());
   const uint32_t collisions = r.collisions_end - r.collisions_start;
   const uint32_t falls = r.falls_end - r.falls_start;
+  const uint32_t self_collisions = r.self_collisions_end - r.self_collisions_start;
   const std::string title = name + ": " + std::to_string(r.goals_reached) + "/" + std::to_string(scenario.goals.size()) +
                             " goals, error mean " + fmt(mean) + " max " + fmt(max) + " m, collisions " + std::to_string(collisions) +
                             ", falls " + std::to_string(falls);
@@ -674,8 +681,8 @@ int main(int argc, char** argv) {
   else
     write_plot((out / (name + ".png")).string(), runner.map(), r, scenario, title);
   std::cerr << "[nav_scenario] " << name << ": " << r.goals_reached << "/" << scenario.goals.size()
-            << " goals, collisions " << collisions << ", horizontal error mean " << fmt(mean) << " m max " << fmt(max)
+            << " goals, collisions " << collisions << " (self " << self_collisions << "), horizontal error mean " << fmt(mean) << " m max " << fmt(max)
             << " m over " << r.errors.size() << " estimates, " << fmt(r.sim_end_s - r.sim_start_s) << " s sim, "
             << fmt(r.wall_s) << " s wall -> " << (out / (name + ".json")).string() << "\n";
-  return r.goals_reached == scenario.goals.size() && collisions == 0 && falls == 0 ? 0 : 1;
+  return r.goals_reached == scenario.goals.size() && collisions == 0 && self_collisions == 0 && falls == 0 ? 0 : 1;
 }

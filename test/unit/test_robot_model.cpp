@@ -157,6 +157,25 @@ TEST_F(NaoModel, SelfCollisionDetectsCrossedArms) {
   EXPECT_TRUE(collision.in_self_collision());
 }
 
+TEST_F(NaoModel, TheHeadTurnsOverTheShouldersLevelOrLookingDownButNotFullyUp) {
+  // The Nao turns its head through HeadYaw's whole range; only looking far up while turned the
+  // back of the head meets the shoulders (its pitch range narrows with yaw). A skull-wide box down
+  // to the neck joint touched the shoulders at 35 deg yaw with the head level, and the navigator's
+  // views (20 deg down, up to 57 deg aside) counted Head-shoulder contacts at every stop.
+  RobotCollisionModel collision(nao);
+  auto q = nao.zero_configuration();
+  const int yaw = nao.variable_index("HeadYaw"), pitch = nao.variable_index("HeadPitch");
+  for (double pitch_deg : {-10.0, 0.0, 10.0, 20.0, 29.0})
+    for (double yaw_deg = -119; yaw_deg <= 119; yaw_deg += 7) {
+      q[yaw] = yaw_deg * M_PI / 180, q[pitch] = pitch_deg * M_PI / 180;
+      collision.update(nao.link_poses<double>(q));
+      EXPECT_FALSE(collision.in_self_collision()) << "yaw " << yaw_deg << " pitch " << pitch_deg;
+    }
+  q[yaw] = 60 * M_PI / 180, q[pitch] = -38 * M_PI / 180;
+  collision.update(nao.link_poses<double>(q));
+  EXPECT_TRUE(collision.in_self_collision());
+}
+
 TEST(RobotModelErrors, MalformedUrdfIsRejected) {
   EXPECT_THROW(RobotModel::from_urdf_string("<robot name='x'><link name='a'/><joint/></robot>"), std::runtime_error);
   EXPECT_THROW(RobotModel::from_urdf_file("/no/such.urdf"), std::runtime_error);

@@ -31,8 +31,13 @@
   </joint>
   <link name="Head">
     <inertial><origin xyz="0 0 0.05" rpy="0 0 0"/><mass value="0.6"/><inertia ixx="0.0006" ixy="0" ixz="0" iyy="0.0006" iyz="0" izz="0.0006"/></inertial>
-    <visual name="Head_box0"><origin xyz="-0.007 0 0.057" rpy="0 0 0"/><geometry><box size="0.105 0.13 0.115"/></geometry><material name="white"/></visual>
-    <collision name="Head_box0"><origin xyz="-0.007 0 0.057" rpy="0 0 0"/><geometry><box size="0.105 0.13 0.115"/></geometry></collision>
+    <!-- skull above 3 cm over the neck joint, the narrower jaw and neck below it: one box of the
+         skull's width down to the neck joint hit the shoulders at 35 deg HeadYaw with the head
+         level, where the Nao turns its head freely -->
+    <visual name="Head_box0"><origin xyz="-0.007 0 0.07225" rpy="0 0 0"/><geometry><box size="0.105 0.13 0.0845"/></geometry><material name="white"/></visual>
+    <collision name="Head_box0"><origin xyz="-0.007 0 0.07225" rpy="0 0 0"/><geometry><box size="0.105 0.13 0.0845"/></geometry></collision>
+    <visual name="Head_box2"><origin xyz="-0.007 0 0.015" rpy="0 0 0"/><geometry><box size="0.09 0.09 0.03"/></geometry><material name="white"/></visual>
+    <collision name="Head_box2"><origin xyz="-0.007 0 0.015" rpy="0 0 0"/><geometry><box size="0.09 0.09 0.03"/></geometry></collision>
     <visual name="Head_box1"><origin xyz="0.035 0 0.135" rpy="0 0 0"/><geometry><box size="0.035 0.18 0.035"/></geometry><material name="dark"/></visual>
     <collision name="Head_box1"><origin xyz="0.035 0 0.135" rpy="0 0 0"/><geometry><box size="0.035 0.18 0.035"/></geometry></collision>
   </link>

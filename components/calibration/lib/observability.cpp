@@ -20,13 +20,19 @@ constexpr double kRidge = 1e-10;
 // the set is singular and every index is 0, as its smallest singular value is.
 constexpr double kSingular = 1e-8;
 
+// A determinant-lemma factor with an eigenvalue below this is checked on the downdated matrix.
+constexpr double kRecheckFactor = 1e-4;
+
+double smallest_eigenvalue(const Eigen::Matrix2d& m) {
+  const double half_trace = 0.5 * (m(0, 0) + m(1, 1));
+  const double det = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
+  return half_trace - std::sqrt(std::max(0.0, half_trace * half_trace - det));
+}
+
 /// log det of the 2 x 2 factor of the determinant lemma, -inf if it makes the set singular:
 /// removing a posture that alone constrained a direction leaves an eigenvalue ~ridge/info.
 double log_det_factor(const Eigen::Matrix2d& m) {
-  const double half_trace = 0.5 * (m(0, 0) + m(1, 1));
-  const double det = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
-  const double smallest = half_trace - std::sqrt(std::max(0.0, half_trace * half_trace - det));
-  return smallest > kSingular ? std::log(det) : kMinusInfinity;
+  return smallest_eigenvalue(m) > kSingular ? std::log(m.determinant()) : kMinusInfinity;
 }
 
 /// (2.28): s_k = 1/sqrt(H_kk), or 1 for a zero column.
@@ -194,7 +200,15 @@ std::vector<double> SetInformation::log_od_changes(const std::vector<int>& postu
   for (size_t j = 0; j < postures.size(); ++j) {
     const auto b = B.middleRows(2 * j, 2);
     const Eigen::Matrix2d m = Eigen::Matrix2d::Identity() + sign * b * W.middleCols(2 * j, 2);
-    const double change = log_det_factor(m);
+    double change = log_det_factor(m);
+    // The factor is the share of information left in the direction the posture leaves weakest:
+    // ridge / info there when nothing else constrains it, above kSingular for a direction only
+    // weakly constrained (info ~1e-3). Near that the downdated matrix itself decides.
+    if (std::isfinite(change) && sign < 0 && smallest_eigenvalue(m) < kRecheckFactor) {
+      const Eigen::MatrixXd after = information_ - b.transpose() * b;
+      if (Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(after, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() <= kSingular)
+        change = kMinusInfinity;
+    }
     out[j] = std::isfinite(change)
                  ? log_od(log_det_ + change, diagonal + sign * b.colwise().squaredNorm().transpose())
                  : kMinusInfinity;
