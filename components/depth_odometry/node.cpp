@@ -52,6 +52,8 @@ dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
                               "keep the robot on the previous stop's floor when the floor under it changed by at most max_floor_change");
   o.max_floor_change = p.get_in_range("max_floor_change", o.max_floor_change, 0.0, 0.05,
                                       "m per stop: a larger change of the floor under the robot is a new surface (a step)");
+  o.min_floor_points = static_cast<size_t>(p.get_in_range("min_floor_points", static_cast<int>(o.min_floor_points), 0, 200000,
+                                                          "ground plane inliers needed to level and hold the floor"));
   o.max_jump_translation = p.get_in_range("max_jump_translation", o.max_jump_translation, 0.001, 1.0,
                                           "m, a larger correction falls back to odometry");
   o.max_jump_rotation = M_PI / 180 * p.get_in_range("max_jump_rotation_deg", o.max_jump_rotation * 180 / M_PI, 0.01, 45.0,

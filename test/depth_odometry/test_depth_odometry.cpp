@@ -160,6 +160,25 @@ TEST_F(Fixture, OdometrysHeightErrorOnTheSameFloorIsRemoved) {
   }
 }
 
+TEST_F(Fixture, WithoutTheFloorInViewTheSameSurfaceStillKeepsItsHeight) {
+  // Before a riser the views hold little floor: ground removal finds none or a fragment
+  // (min_floor_points). Odometry's height drift was then kept, and on clutter_steps the treads
+  // came out 2-4 cm rough. The stance sole stands on its surface: odometry's z step of less than
+  // max_floor_change is still drift. (A huge min_floor_points: no stop sees its floor.)
+  const test::SyntheticWorld walls = walls_without_tops();
+  for (size_t min_floor_points : {size_t{0}, size_t{100000000}}) {
+    dodo::DepthOdometryOptions o;
+    o.min_floor_points = min_floor_points;
+    dodo::DepthOdometry d(model, o);
+    ASSERT_EQ(stop(d, kSecond, walls, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
+    const Pose3 truth = standing(0.15, 0.0, 0), odom = pose_from_xyz_rpy(0.16, 0.01, 0.31 + 0.008, 0, 0, 0);
+    auto steps = stop(d, 4 * kSecond, walls, odom, truth);
+    ASSERT_EQ(steps.size(), 1u);
+    EXPECT_NEAR(steps[0].estimate.translation().z(), truth.translation().z(), 0.002) << min_floor_points << " floor points needed";
+    EXPECT_NEAR(steps[0].floor_held, -0.008, 0.002);
+  }
+}
+
 TEST_F(Fixture, AStepOntoIsANewSurfaceAtTheHeightThePreviousCloudSawIt) {
   // The robot climbs a 5 cm platform: odometry measures the climb (a new surface, no drift) with
   // an error of its own, which the platform as the previous stop saw it removes; on the platform

@@ -82,7 +82,7 @@ geometry::Pose3 DepthOdometry::levelled(const geometry::Pose3& k, const Eigen::V
 std::optional<double> DepthOdometry::floor_below_sole(const PreparedCloud& prepared, const CombinedCloud& cloud) const {
   const Eigen::Vector3d sole = cloud.stance_sole_in_odom.translation();
   const Eigen::Vector4d& plane = prepared.ground_plane;
-  if (!prepared.ground_found || std::abs(plane.z()) < 0.5) return std::nullopt;
+  if (!prepared.ground_found || prepared.ground_points < options_.min_floor_points || std::abs(plane.z()) < 0.5) return std::nullopt;
   const double below = sole.z() + (plane.x() * sole.x() + plane.y() * sole.y() + plane.w()) / plane.z();
   if (std::abs(below) > options_.max_floor_below_sole) return std::nullopt;
   return below;
@@ -214,7 +214,8 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   previous_odometry_ = cloud.torso_in_odom;
   correction_ = s.aligned ? s.alignment.transform : guess;
   if (level && !level_first) correction_ = levelled(correction_, prepared.ground_normal(), cloud, s.levelled);
-  if (options_.hold_floor_height && below_sole) hold_floor(*below_sole, cloud, guess, s);
+  if (below_sole) last_below_sole_ = *below_sole;
+  if (options_.hold_floor_height) hold_floor(below_sole.value_or(last_below_sole_), cloud, guess, s);
   if (options_.height_edges.enabled) refine_with_height_edges(cloud, s);
   s.correction = correction_;
   s.estimate = correction_ * cloud.torso_in_odom;

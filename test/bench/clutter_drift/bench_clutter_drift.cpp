@@ -243,6 +243,8 @@ int main(int argc, char** argv) {
   app.add_flag("--tilt-from-floor", tilt_from_floor, "where the robot's floor is found GICP keeps its tilt (DepthOdometryOptions::tilt_from_floor)");
   bool no_hold_floor = false;
   app.add_flag("--no-hold-floor", no_hold_floor, "leave the height to GICP and odometry (DepthOdometryOptions::hold_floor_height off)");
+  app.add_option("--min-floor-points", options.depth.min_floor_points,
+                 "ground plane inliers needed to level and hold the floor (DepthOdometryOptions::min_floor_points; 0: any plane)");
   bool no_height_edges = false;
   app.add_flag("--no-height-edges", no_height_edges, "x, y and yaw that GICP leaves free stay odometry's (DepthOdometryOptions::height_edges off)");
   app.add_option("--retry-distance", options.depth.aligner.retry_correspondence_distance,

@@ -72,6 +72,12 @@ struct DepthOdometryOptions {
   double max_surface_offset = 0.03;            // m: GICP's and odometry's height error at a step
   size_t min_surface_points = 8;
   double max_floor_below_sole = 0.01;          // m: a plane farther from the stance sole is not its floor (no levelling either)
+  // Before a riser ground removal finds a floor fragment of a few hundred to ~2000 points; one
+  // of 1587 levelled the estimate by 2.5 deg and moved it 18 mm up (clutter_steps seed 1, the
+  // map's treads then 2-4 cm rough). Fewer inliers: no floor seen (no levelling).
+  size_t min_floor_points = 4000;
+  // No floor seen, the stance sole is taken as standing on its surface as far above it as at the
+  // last stop that saw one, so the same surface keeps its height (and a new one is held as above).
   // x, y and yaw that GICP (or a fallback to odometry) left free, taken from the edges of the two
   // clouds' height images where those fix them (height_edges.hpp): on the steps the treads'
   // edges fix the yaw that ground-removed GICP cannot see.
@@ -158,6 +164,7 @@ class DepthOdometry {
   geometry::Pose3 previous_odometry_ = geometry::Pose3::Identity();   // torso_in_odom of the last cloud
   geometry::Pose3 correction_ = geometry::Pose3::Identity();
   std::optional<double> floor_height_;            // of the floor under the last stop's stance sole, corrected frame
+  double last_below_sole_ = 0;                    // how far the last floor seen lay below odometry's stance sole
   pcl::PointCloud<pcl::PointXYZ>::Ptr previous_raw_;   // the last combined cloud, corrected frame (height edges)
 };
 
