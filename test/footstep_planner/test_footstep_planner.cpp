@@ -139,6 +139,24 @@ TEST(Collision, StepOverAcceptsASixCentimetreBarAndRejectsATallerOne) {
   EXPECT_FALSE(planner.successor(low, TerrainIndex(low), standing, 1, &why));
 }
 
+TEST(Collision, AStepOversTrailLandsAheadOfTheLeadAndTheLeadSwingsNextFromBehind) {
+  // The next step's slip slides the robot back; a trail heel beside the lead's, a few mm beyond
+  // the bar, slid into it (test/sim Collisions.ATrailLandedAheadOfTheLead...). The next state's
+  // context is forward, whose IHMs sweep the lead from behind the trail.
+  const FootstepPlanner planner(ActionSet::nao(), ihms(), exhaustive());
+  const FootState t_state{{1.0, 0.8, -M_PI / 2}, Foot::right, Context::t_posture, 0};
+  const TerrainMap flat = TerrainMap::flat(2.0, 1.6, 0.004);
+  std::string why;
+  const auto over = planner.successor(flat, TerrainIndex(flat), t_state, 13, &why);
+  ASSERT_TRUE(over) << why;
+  ASSERT_EQ(over->steps.size(), 2u);
+  const auto trail = humanav::geometry::relative(over->steps[0].pose, over->steps[1].pose);
+  EXPECT_NEAR(trail.x, 0.02, 0.0075);   // on the 1 cm state grid
+  EXPECT_NEAR(std::abs(trail.y), kStandingSeparation, 0.0075);
+  EXPECT_EQ(over->to.context, Context::forward);
+  EXPECT_NE(ihms().find({1, Context::forward, 0}), nullptr);
+}
+
 TEST(Planner, PlanarOnlyFailsWhereAStepOverIsNeeded) {
   // 4 cm wide: the simulated T-step sweeps its foot 3.5 cm high up to 14 cm ahead of the
   // stance, which leaves a 5.5 cm gap before the step-over's landing (docs/footstep_planning.md).
