@@ -97,24 +97,24 @@ ActionSet ActionSet::nao(const Options& o) {
     set.t_step_ = 12;
     // From the T posture the lead foot reaches 22 cm (over) or 20 cm (onto, down) sideways out of
     // the T foot, i.e. forward in the direction the robot faced, and turns back to that heading;
-    // the trail foot lands beside it at the standing separation (docs/walking.md, test/sim).
-    // The step-over's trail lands 2 cm ahead of the lead: the next step's slip slides the robot
-    // back as a rigid body (~7 mm for a 6 cm step, plus noise), and a trail heel beside the lead's
-    // (a few mm beyond the bar, all the lead's reach leaves) slid into the bar
-    // (Collisions.ATrailLandedAheadOfTheLeadKeepsItsHeelOffTheBarWhenTheNextStepSlips).
-    const Pose2 beside{0, kStandingSeparation, 0}, ahead{0.02, kStandingSeparation, 0};
+    // the trail foot follows (docs/walking.md, test/sim) and lands 2 cm ahead of the lead. The
+    // next step's slip slides the robot back as a rigid body (~7 mm for a 6 cm step, plus noise):
+    // a trail heel beside the lead's - a few mm beyond the bar, all the lead's reach leaves - slid
+    // into the bar (Collisions.ATrailLandedAheadOfTheLeadKeepsItsHeelOffTheBarWhenTheNextStepSlips),
+    // after a step-down into the riser behind it, after a step-onto over the edge.
+    const Pose2 trail{0.02, kStandingSeparation, 0};
     struct Special {
       ActionKind kind;
       const char* name;
-      Pose2 lead, trail;
+      Pose2 lead;
       double dz_min, dz_max, step_time;
     };
     const Special specials[] = {
-        {ActionKind::over, "step-over", {-0.11, 0.22, M_PI / 2}, ahead, -level, level, o.timing.over},
-        {ActionKind::onto, "step-onto", {-0.11, 0.20, M_PI / 2}, beside, level, 0.07, o.timing.onto},
+        {ActionKind::over, "step-over", {-0.11, 0.22, M_PI / 2}, -level, level, o.timing.over},
+        {ActionKind::onto, "step-onto", {-0.11, 0.20, M_PI / 2}, level, 0.07, o.timing.onto},
         // 6 cm, not the thesis' 7: the simulated legs cannot reach 7 cm down from the T posture
         // (the engine rejects it as unreachable at 41 % of the motion; tools/generate_ihms).
-        {ActionKind::down, "step-down", {-0.11, 0.20, M_PI / 2}, beside, -0.06, -level, o.timing.down},
+        {ActionKind::down, "step-down", {-0.11, 0.20, M_PI / 2}, -0.06, -level, o.timing.down},
     };
     for (const auto& s : specials) {
       Action a;
@@ -122,7 +122,7 @@ ActionSet ActionSet::nao(const Options& o) {
       a.kind = s.kind;
       a.name = s.name;
       a.lead = s.lead;
-      a.trail = s.trail;
+      a.trail = trail;
       a.dz_min = s.dz_min, a.dz_max = s.dz_max;
       a.lead_duration = s.step_time;
       a.duration = 2 * s.step_time;

@@ -9,8 +9,8 @@
 //
 // Step-over / onto / down start from the T posture (thesis 5.4, Fig. 5.4) and consist of two
 // engine steps: the LEAD foot (the one that is not turned) crosses the obstacle sideways from the
-// T foot, then the TRAIL foot (the T foot) follows and lands beside it (the step-over's 2 cm
-// ahead, clear of the bar when the next step slips back). One planner action covers
+// T foot, then the TRAIL foot (the T foot) follows and lands beside it, 2 cm ahead (clear of
+// the bar or riser behind it when the next step slips back). One planner action covers
 // both, so that the motion of each is fully determined by the state it starts from (the lead foot
 // starts where the T-step left it, the trail foot at the stance) and its inverse heightmap is
 // exact. Onto / down are parameterised by the height difference of the lead landing (eq. 5.4).
@@ -42,8 +42,8 @@ inline bool changes_height(ActionKind k) { return k == ActionKind::onto || k == 
 /// on a straight line from its previous footprint to the new one, walking_gait.hpp) and which
 /// actions may follow (special actions start from the T posture). Part of the planner's state.
 enum class Context : uint8_t {
-  together,    // feet parallel side by side: standing, after a sideways step, a step-onto or step-down
-  forward,     // after a planar step with x >= 0 (not sideways) or a step-over: the swing foot is behind the stance foot
+  together,    // feet parallel side by side: standing, after a sideways step
+  forward,     // after a planar step with x >= 0 (not sideways) or a special action: the swing foot is behind the stance foot
   backward,    // after a planar step with x < 0: the swing foot is ahead of the stance foot
   t_posture,   // after a T-step: only step-over / onto / down may follow
 };
