@@ -115,6 +115,8 @@ struct DepthOdometryNode {
                            s.edge_refinement.z() * 180 / M_PI);
     if (s.first)
       component.log().info("first combined cloud ({} points) anchors the corrected frame at ({:.3f}, {:.3f})", s.points, p.x(), p.y());
+    else if (s.same_place)
+      component.log().info("views again where the last stop was: its correction holds, torso ({:.3f}, {:.3f})", p.x(), p.y());
     else if (!s.fallback.empty())
       component.log().warn("alignment not used, odometry for this step: {} (levelled {:.2f} deg, floor held {:+.1f} mm)", s.fallback,
                            s.levelled * 180 / M_PI, 1e3 * s.floor_held);

@@ -57,10 +57,18 @@ TEST_F(Fixture, OneCombinedCloudPerStopOnceBothViewsArrived) {
   EXPECT_TRUE(steps[0].first);
   ASSERT_EQ(notes.size(), 2u);
   EXPECT_NE(notes[0].find("kept as a view (head yaw 17 deg)"), std::string::npos) << notes[0];
-  // Standing on at the same place: no second combined cloud.
+  // Standing on at the same place: no second combined cloud from the same look ...
   notes.clear();
   EXPECT_TRUE(stop(d, 3 * kSecond, test::cluttered_world(), standing(0, 0, 0), standing(0, 0, 0), &notes).empty());
-  EXPECT_NE(notes.back().find("already gave"), std::string::npos) << notes.back();
+  EXPECT_NE(notes.front().find("already gave"), std::string::npos) << notes.front();
+  // ... but looking again seconds later (no plan yet: a planner that started late waits for a
+  // pose) gives the stop's pose again, without aligning.
+  auto again = stop(d, 6 * kSecond, test::cluttered_world(), standing(0, 0, 0), standing(0, 0, 0));
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_TRUE(again[0].same_place);
+  EXPECT_FALSE(again[0].aligned);
+  EXPECT_TRUE(again[0].fallback.empty());
+  EXPECT_LT((again[0].estimate.translation() - steps[0].estimate.translation()).norm(), 1e-9);
 }
 
 TEST_F(Fixture, TheViewsMayTurnTowardUnknownTerrain) {

@@ -181,6 +181,15 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   s.stamp_ns = cloud.stamp_ns;
   s.odometry = cloud.torso_in_odom;
   s.points = cloud.points->size();
+  if (cloud.same_place && previous_seen_) {
+    // Nothing moved that an alignment could measure; the pose is published again for this stop
+    // (a planner that started late plans from it).
+    s.same_place = true;
+    s.correction = correction_;
+    s.estimate = correction_ * cloud.torso_in_odom;
+    s.stance_sole = correction_ * cloud.stance_sole_in_odom;
+    return s;
+  }
   const double t0 = process::thread_cpu_seconds();
   PreparedCloud prepared = aligner_.prepare(*cloud.points, cloud.stance_sole_in_odom.translation().z());
   s.prepare_seconds = process::thread_cpu_seconds() - t0;

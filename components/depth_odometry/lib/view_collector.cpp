@@ -20,6 +20,7 @@ std::string validate(const ViewOptions& o) {
     return "still_translation, still_rotation and head_still_angle must be positive";
   if (!(o.max_centre_yaw >= 0) || !(o.max_centre_yaw + o.view_yaw < 2.0)) return "max_centre_yaw + view_yaw must be in [0, 2] rad (the head's yaw range)";
   if (!(o.min_range >= 0) || !(o.max_range > o.min_range)) return "need 0 <= min_range < max_range";
+  if (!(o.repeat_after_s >= 0) || o.repeat_after_s > 60) return "repeat_after_s must be in [0, 60] s";
   return "";
 }
 
@@ -149,7 +150,8 @@ CloudResult ViewCollector::add_cloud(int64_t stamp_ns, const std::string& frame,
     return r;
   }
   const geometry::Pose3 torso = *torso_.at(stamp_ns);
-  if (last_combined_torso_ && same_place(*last_combined_torso_, torso)) {
+  const bool repeat = last_combined_torso_ && same_place(*last_combined_torso_, torso);
+  if (repeat && stamp_ns < last_combined_ns_ + static_cast<int64_t>(options_.repeat_after_s * 1e9)) {
     r.not_used = "this stop already gave its combined cloud";
     return r;
   }
@@ -168,7 +170,9 @@ CloudResult ViewCollector::add_cloud(int64_t stamp_ns, const std::string& frame,
     if (!options_.same_angle(it->head_pitch, view->head_pitch)) continue;   // a low and a raised view
     if (std::abs(apart - 2 * options_.view_yaw) > 2 * options_.yaw_tolerance || std::abs(centre) > options_.max_centre_yaw) continue;
     r.combined = combine(*it, *view);
+    r.combined->same_place = repeat;
     last_combined_torso_ = torso;
+    last_combined_ns_ = stamp_ns;
     candidates_.clear();
     ++combined_count_;
     return r;

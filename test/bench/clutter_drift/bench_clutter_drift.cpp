@@ -37,7 +37,7 @@ Eigen::Vector3d step_position_error(const ClutterDriftResult& r, size_t i, human
 struct Summary {
   double depth_cm = NAN, depth_deg = NAN, odometry_cm = NAN, odometry_deg = NAN;
   double alignment_s = NAN, plain_s = NAN, heightmap_ms = NAN;
-  int aligned = 0, fallbacks = 0, edge_refined = 0, retried = 0;
+  int aligned = 0, fallbacks = 0, same_place = 0, edge_refined = 0, retried = 0;
   // RMS over the stops of the error of the motion since the previous stop: less at the mercy of
   // errors cancelling than the endpoint drift.
   double step_yaw_rms_deg = NAN, step_xy_rms_cm = NAN;
@@ -56,6 +56,10 @@ Summary summarise(const ClutterDriftResult& r) {
   std::vector<double> align, plain, map;
   for (size_t i = 1; i < r.stops.size(); ++i) {
     const auto& st = r.stops[i];
+    if (st.same_place) {   // nothing aligned: neither a fallback nor an alignment time
+      ++s.same_place;
+      continue;
+    }
     align.push_back(st.alignment_s);
     if (st.plain_alignment_s > 0) plain.push_back(st.plain_alignment_s);
     st.aligned ? ++s.aligned : ++s.fallbacks;
@@ -106,7 +110,7 @@ void print_table(const ClutterDriftResult& r, const Summary& s) {
                 step_yaw_error(r, i, &Stop::odometry), step_yaw_error(r, i, &Stop::estimate), dp.x(), dp.y(),
                 100 * st.odometry_sole_z_error, 100 * st.sole_z_error,
                 st.alignment_s, st.plain_alignment_s, st.heightmap_ms,
-                i == 0 ? "first" : st.aligned ? "GICP" : ("fallback: " + st.fallback).c_str());
+                i == 0 ? "first" : st.aligned ? "GICP" : st.same_place ? "same place" : ("fallback: " + st.fallback).c_str());
   }
   std::printf("\n%-34s %10s %10s %10s\n", "", "measured", "target", "thesis");
   std::printf("%-34s %10.2f %10s %10.1f\n", "depth_odometry drift cm/m", s.depth_cm, "<= 3", 5.9);
@@ -125,8 +129,8 @@ void print_table(const ClutterDriftResult& r, const Summary& s) {
   std::printf("%-34s %10.1f\n", "heightmap floor error mm (p95 |e|)", e.floor_p95_abs_mm);
   std::printf("%-34s %10.2f\n", "heightmap cells > 2 cm too high %", e.too_high_pct);
   std::printf("%-34s %10.1f %10s\n", "bar width as mapped mm (median)", e.bar_width_mm, "40");
-  std::printf("walked %.2f m in %zu stops; %d aligned (%d by the wide-basin retry), %d fell back to odometry, %d refined by height edges; %u collisions, %u falls%s%s\n",
-              r.walked(), r.stops.size(), s.aligned, s.retried, s.fallbacks, s.edge_refined, r.collisions, r.falls, r.error.empty() ? "" : "; COURSE FAILED: ",
+  std::printf("walked %.2f m in %zu stops; %d aligned (%d by the wide-basin retry), %d fell back to odometry, %d at the previous stop's place, %d refined by height edges; %u collisions, %u falls%s%s\n",
+              r.walked(), r.stops.size(), s.aligned, s.retried, s.fallbacks, s.same_place, s.edge_refined, r.collisions, r.falls, r.error.empty() ? "" : "; COURSE FAILED: ",
               r.error.c_str());
 }
 
@@ -161,6 +165,7 @@ void write_json(const ClutterDriftResult& r, const Summary& s, const humanav::be
       << "  \"hold_floor_height\": " << (o.depth.hold_floor_height ? "true" : "false") << ",\n"
       << "  \"model_clouds\": " << o.depth.model_clouds << ",\n  \"estimate_tilt\": " << (o.depth.aligner.estimate_tilt ? "true" : "false") << ",\n"
       << "  \"aligned_stops\": " << s.aligned << ",\n  \"fallback_stops\": " << s.fallbacks << ",\n"
+      << "  \"same_place_stops\": " << s.same_place << ",\n"
       << "  \"height_edges\": " << (o.depth.height_edges.enabled ? "true" : "false") << ",\n"
       << "  \"height_edge_refined_stops\": " << s.edge_refined << ",\n"
       << "  \"retry_correspondence_distance\": " << o.depth.aligner.retry_correspondence_distance << ",\n"

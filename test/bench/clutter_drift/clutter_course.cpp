@@ -220,6 +220,7 @@ class Course {
     s.sole_z_error = step.stance_sole.translation().z() - true_sole_z;
     s.odometry_sole_z_error = c.stance_sole_in_odom.translation().z() - true_sole_z;
     s.aligned = step.aligned;
+    s.same_place = step.same_place;
     s.fallback = step.fallback;
     s.alignment_s = step.prepare_seconds + step.alignment.seconds + step.edges.seconds;
     s.edge_refined = !step.edge_refinement.isZero();

@@ -36,6 +36,7 @@ struct Stop {
   geometry::Pose3 truth, odometry, estimate;   // relative to the first stop
   double sole_z_error = 0, odometry_sole_z_error = 0;   // m: the stance sole's height in the odom frame, estimate / FK odometry - truth
   bool aligned = false;
+  bool same_place = false;                 // views again where the last stop was: no alignment
   std::string fallback;
   double alignment_s = 0;                  // ground removal + thinning + GICP (+ height edges)
   bool edge_refined = false;               // the height edges moved the estimate

@@ -95,6 +95,7 @@ struct OdometryStep {
   geometry::Pose3 stance_sole;                   // the corrected stance sole
   geometry::Pose3 correction;                    // K_t = x_t x_hat_t^-1
   bool first = false;                            // the first cloud: x_0 = x_hat_0, nothing to align
+  bool same_place = false;                       // the robot has not moved since the last stop: its correction holds
   bool aligned = false;                          // GICP was used
   std::string fallback;                          // why odometry was used instead (empty: aligned or first)
   Alignment alignment;

@@ -43,6 +43,10 @@ struct ViewOptions {
   double still_translation = 0.01;             // m over settle_s: the torso stands (IMU noise tilts FK odometry by ~0.3 deg)
   double still_rotation = 1.0 * M_PI / 180;    // rad over settle_s
   double min_range = 0.3, max_range = 4.0;     // m: points used (the Xtion's useful range, nao.md)
+  // A robot that looks again without moving (no plan yet, a planner that started late) gets a
+  // combined cloud again from views this long after the last one: the hold of the views that
+  // formed it lasts 0.8 s, the next look starts seconds later.
+  double repeat_after_s = 2.0;
   std::string head_yaw_joint = "HeadYaw", head_pitch_joint = "HeadPitch";
   /// Two head angles (yaw or pitch) that count as one direction.
   bool same_angle(double a, double b) const { return std::abs(a - b) <= yaw_tolerance; }
@@ -74,6 +78,7 @@ struct CombinedCloud {
   size_t newer_first = 0;                          // index of the newer view's first point
   std::array<int64_t, 2> view_stamps{};
   double head_pitch = 0;                         // both views' (the navigator raises them beside tall obstacles)
+  bool same_place = false;                       // the robot has not moved since the last combined cloud
 };
 
 /// What add_cloud made of a cloud: an error (bad input, dropped), a note why it was not kept
@@ -123,6 +128,7 @@ class ViewCollector {
   static constexpr size_t kMaxCandidates = 6;
   std::vector<View> candidates_;                   // views of the current stop, the newest per head yaw
   std::optional<geometry::Pose3> last_combined_torso_;
+  int64_t last_combined_ns_ = 0;
   int combined_count_ = 0;
 };
 
