@@ -134,6 +134,55 @@ std::vector<RelativeFootstep> cross_sequence(FootstepAction action, double heigh
           step_between(Foot::left, right1, left1, action, 0.0)};
 }
 
+/// How far the footprint `a` (sole pose, URDF foot box) stays outside footprint `b` in the plane:
+/// the smallest distance of a corner of either to the other's rectangle (negative: inside).
+double footprint_gap(const Pose3& a, const Pose3& b) {
+  const robot::Footprint foot;
+  const auto corners = [&](const Pose3& sole) {
+    std::vector<Eigen::Vector2d> out;
+    for (double fx : {foot.center_x - 0.5 * foot.length, foot.center_x + 0.5 * foot.length})
+      for (double fy : {-0.5 * foot.width, 0.5 * foot.width}) out.push_back((sole * Eigen::Vector3d(fx, fy, 0)).head<2>());
+    return out;
+  };
+  const auto outside = [&](const Eigen::Vector2d& p, const Pose3& sole) {   // signed distance to the rectangle
+    const Eigen::Vector3d q = sole.inverse() * Eigen::Vector3d(p.x(), p.y(), sole.translation().z());
+    const double dx = std::abs(q.x() - foot.center_x) - 0.5 * foot.length, dy = std::abs(q.y()) - 0.5 * foot.width;
+    return dx > 0 && dy > 0 ? std::hypot(dx, dy) : std::max(dx, dy);
+  };
+  double gap = 1e9;
+  for (const auto& p : corners(a)) gap = std::min(gap, outside(p, b));
+  for (const auto& p : corners(b)) gap = std::min(gap, outside(p, a));
+  return gap;
+}
+
+TEST(SpecialActions, TheTrailTurnsBackBeforeItPassesTheLeadsHeel) {
+  // The trail (the T foot) swings from the T posture to 2 cm ahead of the lead. Turning all the
+  // way along its move, its inner heel corner swept through the lead's heel - within 5 mm on the
+  // exact robot, and with 1.2 deg joint offsets it touched on 10 of 20 drawn robots stepping onto
+  // a platform. Turned back within 60 % of the move it keeps its distance while beside the lead.
+  const auto closest_approach = [](FootstepAction action, double turn_within) {
+    GaitParams gait;
+    gait.over.turn_within = gait.onto.turn_within = turn_within;
+    GaitState lead_stance;   // the lead (right) carries; the trail (left) stands in the T posture
+    lead_stance.stance = Foot::right;
+    lead_stance.other_sole = geometry::to_pose3(geometry::relative({0.25, -0.0475, 0}, {0.05, 0.0625, M_PI / 2}));
+    const RelativeFootstep trail = step(Foot::left, 0.02, 0.095, 0, action, 0.0);
+    const GaitPhase phase = plan_step(lead_stance, trail, false, true, gait);
+    double closest = 1e9;
+    for (int k = 0; k <= 400; ++k) {
+      const Pose3 sole = sample_phase(phase, phase.duration * k / 400.0, gait).swing;
+      if (sole.translation().z() < 0.07) closest = std::min(closest, footprint_gap(sole, Pose3::Identity()));
+    }
+    return closest;
+  };
+  for (FootstepAction action : {FootstepAction::over, FootstepAction::onto}) {
+    const double standing_gap = 0.095 - robot::Footprint{}.width;
+    EXPECT_GT(closest_approach(action, GaitParams{}.onto.turn_within), standing_gap - 1e-4) << action_name(action);
+  }
+  // (The step-over's trail passes 8 cm up, above the lead's foot box.)
+  EXPECT_LT(closest_approach(FootstepAction::onto, 1.0), 0.095 - robot::Footprint{}.width - 0.003) << "turning all the way";
+}
+
 TEST(TStep, TheTurningFootSwingsLittleBeyondWhereItsToesStartedAndStaysOffTheStanceFoot) {
   // The room a bar has before the step-over ends where the T-step's swept foot reaches (the
   // planner's IHMs, docs/walking.md). Pivoting on the inner heel corner swung the foot 2.3 cm

@@ -41,6 +41,7 @@ double swing_progress(const GaitPhase& p, double u) {
 /// The swing sole at horizontal progress h: its pivot point moves straight while it turns.
 Pose3 swing_pose(const GaitPhase& p, double h) {
   Pose3 pose = geometry::interpolate(p.swing_start, p.swing_end, h);
+  pose.linear() = geometry::interpolate(p.swing_start, p.swing_end, std::min(1.0, h / p.turn_within)).linear();
   const Eigen::Vector3d pivot =
       (1 - h) * (p.swing_start * p.swing_pivot) + h * (p.swing_end * p.swing_pivot);
   pose.translation() = pivot - pose.linear() * p.swing_pivot;
@@ -140,6 +141,7 @@ GaitPhase plan_step(const GaitState& state, const RelativeFootstep& step, bool s
   p.apex_z = std::max(p.swing_start.translation().z(), p.swing_end.translation().z()) + timing.clearance;
   p.torso_lift = timing.torso_lift;
   p.horizontal_hold = timing.horizontal_hold;
+  p.turn_within = timing.turn_within;
   p.lift_then_move = timing.lift_then_move;
   p.air_orientation_weight = timing.air_orientation_weight;
   p.torso_tilt = timing.torso_tilt;

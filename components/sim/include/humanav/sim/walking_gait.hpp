@@ -33,6 +33,7 @@ struct ActionTiming {
   double torso_tilt = 0.0;              // readiness of the torso to lean for reach (LegIkWeights; 0: upright)
   bool pivot_on_inner_edge = false;     // turn the swing foot about its inner edge under the ankle, not its centre
   double arm_spread = 0.0;              // arms out for balance (0..1, see GaitParams::arm_spread_roll)
+  double turn_within = 1.0;             // the swing foot's turn is done within this share of its horizontal move
 };
 
 struct GaitParams {
@@ -54,13 +55,16 @@ struct GaitParams {
   // Special actions lift the foot high from the T posture before moving it; it may tip in the
   // air (toe-off) where a flat sole would leave the ankle's range, and the torso may lean to
   // reach a foot far behind it. Step-over: the foot box (5 mm above the sole) clears a 6 cm bar
-  // by 2.5 cm; onto/down: 1.5 cm above the higher floor.
+  // by 2.5 cm; onto/down: 1.5 cm above the higher floor. The trail (the T foot) is turned back
+  // within 60 % of its move: turning all the way, its inner heel corner swept through the lead's
+  // heel (within 5 mm on the exact robot; joint offsets of 1.2 deg made it touch on 10 of 20
+  // drawn robots stepping onto a platform).
   ActionTiming over{.duration = 4.0, .double_support_fraction = 0.25, .clearance = 0.08, .horizontal_hold = 0.3,
                     .lift_then_move = true, .torso_lift = 0.012, .air_orientation_weight = 0.05, .torso_tilt = 0.3,
-                    .arm_spread = 1.0};
+                    .arm_spread = 1.0, .turn_within = 0.6};
   ActionTiming onto{.duration = 3.0, .double_support_fraction = 0.25, .clearance = 0.015, .horizontal_hold = 0.3,
                     .lift_then_move = true, .torso_lift = 0.012, .air_orientation_weight = 0.05, .torso_tilt = 0.3,
-                    .arm_spread = 1.0};
+                    .arm_spread = 1.0, .turn_within = 0.6};
   ActionTiming down = onto;
   double settle_duration = 0.4;            // double support that centres the torso when walking stops
   double sway_lateral = 0.02;              // torso shift towards the stance foot (m)
@@ -101,6 +105,7 @@ struct GaitPhase {
   double air_orientation_weight = 1.0;
   double torso_tilt = 0.0;
   Eigen::Vector3d swing_pivot = Eigen::Vector3d::Zero();   // point of the swing sole frame that moves straight
+  double turn_within = 1.0;                // the turn is done within this share of the horizontal move
   bool ease_in = false, ease_out = false;  // the torso starts from / comes to rest
   double swing_start_time() const { return double_support; }
 };
