@@ -38,6 +38,8 @@ struct Fixture : ::testing::Test {
         });
     return steps;
   }
+
+  std::optional<dodo::OdometryStep> stop_after_height_drift(const dodo::DepthOdometryOptions& o, double& z_error);
 };
 
 Pose3 standing(double x, double y, double yaw) { return pose_from_xyz_rpy(x, y, 0.31, 0, 0, yaw); }
@@ -145,25 +147,34 @@ TEST_F(Fixture, WallsWithoutTopsLeaveTheHeightToOdometry) {
   EXPECT_NEAR(steps[0].estimate.translation().z(), odom.translation().z(), 0.001);   // z: odometry's
 }
 
+/// Two stops among walls without tops (GICP keeps odometry's z); at the second odometry's height
+/// is 8 mm too high. Returns the second stop's step; nullopt (and a test failure) without one.
+std::optional<dodo::OdometryStep> Fixture::stop_after_height_drift(const dodo::DepthOdometryOptions& o, double& z_error) {
+  const test::SyntheticWorld walls = walls_without_tops();
+  dodo::DepthOdometry d(model, o);
+  if (stop(d, kSecond, walls, standing(0, 0, 0), standing(0, 0, 0)).size() != 1u) return std::nullopt;
+  const Pose3 truth = standing(0.15, 0.0, 0), odom = pose_from_xyz_rpy(0.16, 0.01, 0.31 + 0.008, 0, 0, 0);
+  auto steps = stop(d, 4 * kSecond, walls, odom, truth);
+  if (steps.size() != 1u) return std::nullopt;
+  z_error = steps[0].estimate.translation().z() - truth.translation().z();
+  return steps[0];
+}
+
 TEST_F(Fixture, OdometrysHeightErrorOnTheSameFloorIsRemoved) {
   // FK odometry's height drifts on flat floor; nothing but the floor shows it (walls without
   // tops: GICP keeps odometry's z). The floor under the robot keeps the previous stop's height.
-  const test::SyntheticWorld walls = walls_without_tops();
   for (bool hold : {true, false}) {
     dodo::DepthOdometryOptions o;
     o.hold_floor_height = hold;
-    dodo::DepthOdometry d(model, o);
-    ASSERT_EQ(stop(d, kSecond, walls, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
-    const Pose3 truth = standing(0.15, 0.0, 0), odom = pose_from_xyz_rpy(0.16, 0.01, 0.31 + 0.008, 0, 0, 0);
-    auto steps = stop(d, 4 * kSecond, walls, odom, truth);
-    ASSERT_EQ(steps.size(), 1u);
-    const double z_error = steps[0].estimate.translation().z() - truth.translation().z();
+    double z_error = 0;
+    const auto step = stop_after_height_drift(o, z_error);
+    ASSERT_TRUE(step.has_value());
     if (hold) {
       EXPECT_NEAR(z_error, 0.0, 0.002);
-      EXPECT_NEAR(steps[0].floor_held, -0.008, 0.002);
+      EXPECT_NEAR(step->floor_held, -0.008, 0.002);
     } else {
       EXPECT_NEAR(z_error, 0.008, 0.002);   // what it was before: odometry's
-      EXPECT_EQ(steps[0].floor_held, 0.0);
+      EXPECT_EQ(step->floor_held, 0.0);
     }
   }
 }
@@ -173,17 +184,14 @@ TEST_F(Fixture, WithoutTheFloorInViewTheSameSurfaceStillKeepsItsHeight) {
   // (min_floor_points). Odometry's height drift was then kept, and on clutter_steps the treads
   // came out 2-4 cm rough. The stance sole stands on its surface: odometry's z step of less than
   // max_floor_change is still drift. (A huge min_floor_points: no stop sees its floor.)
-  const test::SyntheticWorld walls = walls_without_tops();
   for (size_t min_floor_points : {size_t{0}, size_t{100000000}}) {
     dodo::DepthOdometryOptions o;
     o.min_floor_points = min_floor_points;
-    dodo::DepthOdometry d(model, o);
-    ASSERT_EQ(stop(d, kSecond, walls, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
-    const Pose3 truth = standing(0.15, 0.0, 0), odom = pose_from_xyz_rpy(0.16, 0.01, 0.31 + 0.008, 0, 0, 0);
-    auto steps = stop(d, 4 * kSecond, walls, odom, truth);
-    ASSERT_EQ(steps.size(), 1u);
-    EXPECT_NEAR(steps[0].estimate.translation().z(), truth.translation().z(), 0.002) << min_floor_points << " floor points needed";
-    EXPECT_NEAR(steps[0].floor_held, -0.008, 0.002);
+    double z_error = 1;
+    const auto step = stop_after_height_drift(o, z_error);
+    ASSERT_TRUE(step.has_value());
+    EXPECT_NEAR(z_error, 0.0, 0.002) << min_floor_points << " floor points needed";
+    EXPECT_NEAR(step->floor_held, -0.008, 0.002);
   }
 }
 

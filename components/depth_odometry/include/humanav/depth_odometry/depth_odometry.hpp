@@ -65,7 +65,8 @@ struct DepthOdometryOptions {
   // exactly there; a larger change (a step onto or down) is a new surface, left to GICP and
   // odometry, and held at the height the previous cloud saw it at where the robot now stands
   // (points within surface_radius of the stance sole and max_surface_offset of its height). A
-  // level change below max_floor_change is taken for drift.
+  // level change below max_floor_change is taken for drift. No floor seen, the stance sole is
+  // taken as standing on its surface as far above it as at the last stop that saw one.
   bool hold_floor_height = true;
   double max_floor_change = 0.015;             // m per stop
   double surface_radius = 0.06;                // m
@@ -76,8 +77,6 @@ struct DepthOdometryOptions {
   // of 1587 levelled the estimate by 2.5 deg and moved it 18 mm up (clutter_steps seed 1, the
   // map's treads then 2-4 cm rough). Fewer inliers: no floor seen (no levelling).
   size_t min_floor_points = 4000;
-  // No floor seen, the stance sole is taken as standing on its surface as far above it as at the
-  // last stop that saw one, so the same surface keeps its height (and a new one is held as above).
   // x, y and yaw that GICP (or a fallback to odometry) left free, taken from the edges of the two
   // clouds' height images where those fix them (height_edges.hpp): on the steps the treads'
   // edges fix the yaw that ground-removed GICP cannot see.
