@@ -53,20 +53,26 @@ bool within_limits(ActionKind kind, const Pose2& d, const EngineLimits& limits) 
   return robot::within_step_range(limits.range(kind), d) && !footprints_overlap(d, limits);
 }
 
+namespace {
+
+/// Where a planar landing (swing relative to stance) leaves the other foot. A sideways step
+/// leaves the feet parallel, as standing: the T-step that follows sweeps less far ahead than after
+/// a forward step (its IHM reaches 14 instead of 18 cm beyond the stance sole), which is what
+/// leaves room for a bar between it and the step-over's landing.
+Context context_after_landing(const Pose2& landing) {
+  if (landing.x == 0 && landing.theta == 0) return Context::together;
+  return landing.x >= 0 ? Context::forward : Context::backward;
+}
+
+}  // namespace
+
 Context ActionSet::context_after(const Action& a) {
   switch (a.kind) {
-    // A sideways step leaves the feet parallel, as standing: the T-step that follows sweeps less
-    // far ahead than after a forward step (its IHM reaches 14 instead of 18 cm beyond the stance
-    // sole), which is what leaves room for a bar between it and the step-over's landing.
-    case ActionKind::planar:
-      if (a.step.x == 0 && a.step.theta == 0) return Context::together;
-      return a.step.x >= 0 ? Context::forward : Context::backward;
+    case ActionKind::planar: return context_after_landing(a.step);
     case ActionKind::t_step: return Context::t_posture;
-    default:
-      // The trail of a special action lands like a planar step from the lead (the step-over's
-      // ahead of it: the next step then swings the lead from behind).
-      if (a.trail.x == 0 && a.trail.theta == 0) return Context::together;
-      return a.trail.x >= 0 ? Context::forward : Context::backward;
+    // The trail of a special action lands from the lead as a planar step would (2 cm ahead: the
+    // next step swings the lead from behind).
+    default: return context_after_landing(a.trail);
   }
 }
 
