@@ -29,11 +29,6 @@ double smallest_eigenvalue(const Eigen::Matrix2d& m) {
   return half_trace - std::sqrt(std::max(0.0, half_trace * half_trace - det));
 }
 
-/// log det of the 2 x 2 factor of the determinant lemma, -inf if it makes the set singular:
-/// removing a posture that alone constrained a direction leaves an eigenvalue ~ridge/info.
-double log_det_factor(const Eigen::Matrix2d& m) {
-  return smallest_eigenvalue(m) > kSingular ? std::log(m.determinant()) : kMinusInfinity;
-}
 
 /// (2.28): s_k = 1/sqrt(H_kk), or 1 for a zero column.
 Eigen::VectorXd column_scaling(const Eigen::VectorXd& diagonal) {
@@ -200,11 +195,13 @@ std::vector<double> SetInformation::log_od_changes(const std::vector<int>& postu
   for (size_t j = 0; j < postures.size(); ++j) {
     const auto b = B.middleRows(2 * j, 2);
     const Eigen::Matrix2d m = Eigen::Matrix2d::Identity() + sign * b * W.middleCols(2 * j, 2);
-    double change = log_det_factor(m);
-    // The factor is the share of information left in the direction the posture leaves weakest:
-    // ridge / info there when nothing else constrains it, above kSingular for a direction only
-    // weakly constrained (info ~1e-3). Near that the downdated matrix itself decides.
-    if (std::isfinite(change) && sign < 0 && smallest_eigenvalue(m) < kRecheckFactor) {
+    // log det of the 2 x 2 factor, -inf if it makes the set singular. Its smallest eigenvalue is
+    // the share of information left in the direction the posture leaves weakest: ridge / info
+    // there when nothing else constrains it, but above kSingular for a direction only weakly
+    // constrained (info ~1e-3). Near that the downdated matrix itself decides.
+    const double smallest = smallest_eigenvalue(m);
+    double change = smallest > kSingular ? std::log(m.determinant()) : kMinusInfinity;
+    if (std::isfinite(change) && sign < 0 && smallest < kRecheckFactor) {
       const Eigen::MatrixXd after = information_ - b.transpose() * b;
       if (Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(after, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() <= kSingular)
         change = kMinusInfinity;

@@ -41,7 +41,7 @@ double swing_progress(const GaitPhase& p, double u) {
 /// The swing sole at horizontal progress h: its pivot point moves straight while it turns.
 Pose3 swing_pose(const GaitPhase& p, double h) {
   Pose3 pose = geometry::interpolate(p.swing_start, p.swing_end, h);
-  pose.linear() = geometry::interpolate(p.swing_start, p.swing_end, std::min(1.0, h / p.turn_within)).linear();
+  if (p.turn_within < 1.0) pose.linear() = geometry::interpolate(p.swing_start, p.swing_end, std::min(1.0, h / p.turn_within)).linear();
   const Eigen::Vector3d pivot =
       (1 - h) * (p.swing_start * p.swing_pivot) + h * (p.swing_end * p.swing_pivot);
   pose.translation() = pivot - pose.linear() * p.swing_pivot;
