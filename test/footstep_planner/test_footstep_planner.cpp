@@ -44,14 +44,10 @@ bool uses(const PlanResult& r, ActionKind kind) {
 }
 
 /// Corners' x range of a footprint.
-std::pair<double, double> x_extent(const Pose2& sole) {
-  const EngineLimits l;
+std::pair<double, double> x_extent(Foot foot, const Pose2& sole) {
   double lo = 1e9, hi = -1e9;
-  for (double u : {-0.08, 0.08})
-    for (double v : {-0.044, 0.044}) {
-      const double x = sole.x + std::cos(sole.theta) * (u + l.foot_center_x) - std::sin(sole.theta) * v;
-      lo = std::min(lo, x), hi = std::max(hi, x);
-    }
+  for (const Eigen::Vector2d& c : humanav::robot::footprint_corners(EngineLimits{}.foot, foot, sole, 0.0))
+    lo = std::min(lo, c.x()), hi = std::max(hi, c.x());
   return {lo, hi};
 }
 
@@ -124,9 +120,10 @@ TEST(Collision, StepOverAcceptsASixCentimetreBarAndRejectsATallerOne) {
   const auto free_move = planner.successor(flat, TerrainIndex(flat), t_state, 13, &why);
   ASSERT_TRUE(free_move) << why;
   // the bar fills the gap between the starting feet (T foot, lead start) and the landings
-  const double gap_start = std::max(x_extent(t_state.sole).second, x_extent(humanav::geometry::compose(
+  const double gap_start = std::max(x_extent(Foot::right, t_state.sole).second, x_extent(Foot::left, humanav::geometry::compose(
       t_state.sole, humanav::geometry::relative(mirrored_for(Foot::right, ActionSet::nao()[12].step), {}))).second);
-  const double gap_end = std::min(x_extent(free_move->steps[0].pose).first, x_extent(free_move->steps[1].pose).first);
+  const double gap_end = std::min(x_extent(free_move->steps[0].foot, free_move->steps[0].pose).first,
+                                  x_extent(free_move->steps[1].foot, free_move->steps[1].pose).first);
   ASSERT_GT(gap_end - gap_start, 0.04);
   const double centre = 0.5 * (gap_start + gap_end);
   const TerrainMap low = bar_map(2.0, 1.6, centre, 0.03, 0.06f);
@@ -413,19 +410,29 @@ TEST(FootstepActions, EngineLimitsAgreeWithTheWalkingController) {
   for (const auto* special : {&engine.over, &engine.onto, &engine.down}) EXPECT_TRUE(same(planner.special, *special));
   EXPECT_DOUBLE_EQ(planner.special_height, engine.onto.height_max);
   EXPECT_DOUBLE_EQ(-planner.special_height, engine.down.height_min);
-  EXPECT_DOUBLE_EQ(planner.foot_length, engine.footprint.length);
-  EXPECT_DOUBLE_EQ(planner.foot_width, engine.footprint.width);
-  EXPECT_DOUBLE_EQ(planner.foot_center_x, engine.footprint.center_x);
+  EXPECT_DOUBLE_EQ(planner.foot.length, engine.footprint.length);
+  EXPECT_DOUBLE_EQ(planner.foot.width, engine.footprint.width);
+  EXPECT_DOUBLE_EQ(planner.foot.center_x, engine.footprint.center_x);
+  EXPECT_DOUBLE_EQ(planner.foot.outward_y, engine.footprint.outward_y);
   EXPECT_DOUBLE_EQ(planner.foot_clearance, engine.foot_clearance);
   EXPECT_DOUBLE_EQ(kStandingSeparation, humanav::sim::GaitParams{}.stand_foot_separation);
   // and the same verdict on a step the controller clips (footprints overlap)
-  const Pose2 overlapping{0.0, 0.085, 0.0};
+  const Pose2 overlapping{0.0, 0.075, 0.0};
   humanav::sim::RelativeFootstep step;
   step.swing_foot = humanav::robot::Foot::left;
   step.action = humanav::sim::FootstepAction::planar;
   step.displacement = overlapping;
   EXPECT_EQ(footprints_overlap(overlapping, planner), humanav::sim::footprints_overlap(step, engine));
   EXPECT_TRUE(footprints_overlap(overlapping, planner));
+  // every planar step and the T-step land where the planner puts them: the controller clips none
+  for (const Action& a : ActionSet::nao().actions()) {
+    if (a.kind != ActionKind::planar && a.kind != ActionKind::t_step) continue;
+    step.action = a.kind == ActionKind::planar ? humanav::sim::FootstepAction::planar : humanav::sim::FootstepAction::t_step;
+    step.displacement = a.step;
+    const auto clipped = humanav::sim::clip_foot_collision(step, engine);
+    ASSERT_TRUE(clipped) << a.name;
+    EXPECT_EQ(clipped->displacement.y, a.step.y) << a.name;
+  }
 }
 
 namespace {
@@ -456,13 +463,15 @@ TEST(Terrain, FootprintSupportWithTheIndexMatchesTheCellScan) {
     const TerrainIndex index(map);
     for (int i = 0; i < 400; ++i) {
       const Pose2 sole{0.15 + 0.7 * u(rng), 0.15 + 0.7 * u(rng), M_PI * (2 * u(rng) - 1)};
-      const auto fast = footprint_support(map, sole, limits, 0.004, &index);
-      const auto plain = footprint_support(map, sole, limits, 0.004);
+      const Foot foot = i % 2 ? Foot::left : Foot::right;
+      const auto fast = footprint_support(map, sole, foot, limits, 0.004, &index);
+      const auto plain = footprint_support(map, sole, foot, limits, 0.004);
       // brute force: every cell whose centre is inside the grown box
       FootprintSupport brute;
       brute.top = -1e9, brute.bottom = 1e9;
       const double c = std::cos(sole.theta), s = std::sin(sole.theta);
-      const double cx = sole.x + c * limits.foot_center_x, cy = sole.y + s * limits.foot_center_x;
+      const Eigen::Vector2d centre = limits.foot.centre_at(foot, sole);
+      const double cx = centre.x(), cy = centre.y();
       for (int iy = 0; iy < map.height; ++iy)
         for (int ix = 0; ix < map.width; ++ix) {
           const double dx = map.centre_x(ix) - cx, dy = map.centre_y(iy) - cy;
@@ -606,7 +615,7 @@ TEST(Planner, ClimbsTheClutterCourseStepsUpAndDownWithTheBodyAwareHeuristic) {
   // every lead and trail of them keeps height_change_footprint_grow (2 cm) from the risers
   for (const auto& step : r.steps()) {
     if (changes_height(step.kind)) {
-      EXPECT_TRUE(footprint_support(map, step.pose, planner.limits(), 0.0195).flat(o.flatness))
+      EXPECT_TRUE(footprint_support(map, step.pose, step.foot, planner.limits(), 0.0195).flat(o.flatness))
           << kind_name(step.kind) << " at x " << step.pose.x;
     }
   }

@@ -22,7 +22,7 @@ TerrainMap bar_map() {
 /// The centre whose toes reach `overlap` m into the bar (the sole's front edge from the limits).
 Pose2 toes_into_bar(const FootstepPlanner& planner, double overlap) {
   const EngineLimits limits;
-  const double front = limits.foot_center_x + 0.5 * limits.foot_length;
+  const double front = limits.foot.center_x + 0.5 * limits.foot.length;
   return {0.60 - planner.options().footprint_grow - front + overlap, 0.5, 0.0};
 }
 

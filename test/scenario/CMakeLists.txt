@@ -3,7 +3,7 @@
 # ground truth. The full scenarios run in ./humanav bench nav; ctest runs a short one (label scenario).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 humanav_executable(humanav_nav_scenario SOURCES nav_scenario.cpp
-  DEPS humanav_dds humanav_msg_conv humanav_msg_grid humanav_msg_heightmap humanav_process humanav_grid yaml-cpp CLI11::CLI11
+  DEPS humanav_dds humanav_msg_conv humanav_msg_grid humanav_msg_heightmap humanav_process humanav_grid humanav_robot yaml-cpp CLI11::CLI11
        opencv_imgproc opencv_imgcodecs)
 
 add_test(NAME scenario_nav_short

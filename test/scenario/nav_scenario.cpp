@@ -20,6 +20,7 @@
 #include <humanav/msg/grid.hpp>
 #include <humanav/msg/heightmap.hpp>
 #include <humanav/process/subprocess.hpp>
+#include <humanav/robot/step_limits.hpp>
 #include <humanav/topics.hpp>
 
 #include <CLI/CLI.hpp>
@@ -207,7 +208,7 @@ struct Result {
   std::vector<Eigen::Vector2d> truth, estimate, odometry;   // world frame
   // clutter: the final drift of the estimate and of odometry (horizontal m, yaw rad), the plans
   std::optional<double> estimate_drift, estimate_yaw_drift, odometry_drift, odometry_yaw_drift;
-  std::vector<std::vector<humanav::geometry::Pose2>> footstep_plans;   // odom frame, as received
+  std::vector<std::vector<std::pair<humanav::robot::Foot, humanav::geometry::Pose2>>> footstep_plans;   // odom frame, as received
   uint32_t footstep_plans_empty = 0;
   double sim_start_s = 0, sim_end_s = 0, wall_s = 0, path_length = 0, final_distance = NAN;
   std::string last_event;
@@ -297,8 +298,12 @@ class Runner {
       if (msg::to_height_grid(*s.data, g).empty()) heights_ = std::move(g);
     }
     for (auto& s : footsteps_.take()) {
-      std::vector<humanav::geometry::Pose2> plan;
-      for (uint32_t i = 0; i < s.data->steps._length; ++i) plan.push_back(msg::to_pose2(s.data->steps._buffer[i].pose));
+      std::vector<std::pair<humanav::robot::Foot, humanav::geometry::Pose2>> plan;
+      for (uint32_t i = 0; i < s.data->steps._length; ++i) {
+        const auto& step = s.data->steps._buffer[i];
+        plan.push_back({step.foot == humanav_msg_FOOT_LEFT ? humanav::robot::Foot::left : humanav::robot::Foot::right,
+                        msg::to_pose2(step.pose)});
+      }
       log_special_steps(*s.data);
       if (plan.empty()) ++r.footstep_plans_empty;
       else r.footstep_plans.push_back(std::move(plan));
@@ -453,11 +458,10 @@ void write_clutter_plot(const std::string& path, const humanav::grid::HeightGrid
   auto draw = [&](const std::vector<Eigen::Vector2d>& pts, const cv::Scalar& c, int w) {
     for (size_t i = 1; i < pts.size(); ++i) cv::line(img, to_odom(pts[i - 1]), to_odom(pts[i]), c, w, cv::LINE_AA);
   };
-  auto footprint = [&](const humanav::geometry::Pose2& p, const cv::Scalar& c, int w) {
-    const double cx = 0.02, hl = 0.08, hw = 0.044, ct = std::cos(p.theta), st = std::sin(p.theta);
+  auto footprint = [&](const std::pair<humanav::robot::Foot, humanav::geometry::Pose2>& step, const cv::Scalar& c, int w) {
     std::vector<cv::Point> corners;
-    for (auto [dx, dy] : {std::pair{hl, hw}, {hl, -hw}, {-hl, -hw}, {-hl, hw}})
-      corners.push_back(px(p.x + ct * (cx + dx) - st * dy, p.y + st * (cx + dx) + ct * dy));
+    for (const Eigen::Vector2d& p : humanav::robot::footprint_corners(humanav::robot::Footprint{}, step.first, step.second, 0.0))
+      corners.push_back(px(p.x(), p.y()));
     cv::polylines(img, corners, true, c, w, cv::LINE_AA);
   };
   for (size_t k = 0; k < r.footstep_plans.size(); ++k)

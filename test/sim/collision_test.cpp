@@ -134,25 +134,33 @@ std::vector<RelativeFootstep> cross_sequence(FootstepAction action, double heigh
           step_between(Foot::left, right1, left1, action, 0.0)};
 }
 
-/// How far the footprint `a` (sole pose, URDF foot box) stays outside footprint `b` in the plane:
-/// the smallest distance of a corner of either to the other's rectangle (negative: inside).
-double footprint_gap(const Pose3& a, const Pose3& b) {
+/// How far the left footprint (sole pose `left`, URDF foot box) stays outside the right one at
+/// `right` in the plane: the smallest distance of a corner of either to the other's rectangle
+/// (negative: inside).
+double footprint_gap(const Pose3& left, const Pose3& right) {
   const robot::Footprint foot;
-  const auto corners = [&](const Pose3& sole) {
+  const auto corners = [&](const Pose3& sole, Foot which) {
     std::vector<Eigen::Vector2d> out;
-    for (double fx : {foot.center_x - 0.5 * foot.length, foot.center_x + 0.5 * foot.length})
-      for (double fy : {-0.5 * foot.width, 0.5 * foot.width}) out.push_back((sole * Eigen::Vector3d(fx, fy, 0)).head<2>());
+    for (const Eigen::Vector2d& c : robot::footprint_corners(foot, which, {}, 0.0))
+      out.push_back((sole * Eigen::Vector3d(c.x(), c.y(), 0)).head<2>());
     return out;
   };
-  const auto outside = [&](const Eigen::Vector2d& p, const Pose3& sole) {   // signed distance to the rectangle
+  const auto outside = [&](const Eigen::Vector2d& p, const Pose3& sole, Foot which) {   // signed distance to the rectangle
     const Eigen::Vector3d q = sole.inverse() * Eigen::Vector3d(p.x(), p.y(), sole.translation().z());
-    const double dx = std::abs(q.x() - foot.center_x) - 0.5 * foot.length, dy = std::abs(q.y()) - 0.5 * foot.width;
+    const Eigen::Vector2d centre = foot.centre(which);
+    const double dx = std::abs(q.x() - centre.x()) - 0.5 * foot.length, dy = std::abs(q.y() - centre.y()) - 0.5 * foot.width;
     return dx > 0 && dy > 0 ? std::hypot(dx, dy) : std::max(dx, dy);
   };
   double gap = 1e9;
-  for (const auto& p : corners(a)) gap = std::min(gap, outside(p, b));
-  for (const auto& p : corners(b)) gap = std::min(gap, outside(p, a));
+  for (const auto& p : corners(left, Foot::left)) gap = std::min(gap, outside(p, right, Foot::right));
+  for (const auto& p : corners(right, Foot::right)) gap = std::min(gap, outside(p, left, Foot::left));
   return gap;
+}
+
+/// The gap between the footprints of feet standing side by side (1.9 cm).
+double standing_gap() {
+  const robot::Footprint foot;
+  return GaitParams{}.stand_foot_separation - foot.width + 2 * foot.outward_y;
 }
 
 TEST(SpecialActions, TheTrailTurnsBackBeforeItPassesTheLeadsHeel) {
@@ -176,11 +184,10 @@ TEST(SpecialActions, TheTrailTurnsBackBeforeItPassesTheLeadsHeel) {
     return closest;
   };
   for (FootstepAction action : {FootstepAction::over, FootstepAction::onto}) {
-    const double standing_gap = 0.095 - robot::Footprint{}.width;
-    EXPECT_GT(closest_approach(action, GaitParams{}.onto.turn_within), standing_gap - 1e-4) << action_name(action);
+    EXPECT_GT(closest_approach(action, GaitParams{}.onto.turn_within), standing_gap() - 1e-4) << action_name(action);
   }
   // (The step-over's trail passes 8 cm up, above the lead's foot box.)
-  EXPECT_LT(closest_approach(FootstepAction::onto, 1.0), 0.095 - robot::Footprint{}.width - 0.003) << "turning all the way";
+  EXPECT_LT(closest_approach(FootstepAction::onto, 1.0), standing_gap() - 0.003) << "turning all the way";
 }
 
 TEST(TStep, TheTurningFootSwingsLittleBeyondWhereItsToesStartedAndStaysOffTheStanceFoot) {
@@ -198,15 +205,14 @@ TEST(TStep, TheTurningFootSwingsLittleBeyondWhereItsToesStartedAndStaysOffTheSta
   double ahead = -1, inner = 1;
   for (int k = 0; k <= 200; ++k) {
     const Pose3 sole = sample_phase(phase, phase.duration * k / 200.0, gait).swing;
-    for (double fx : {toe, toe - foot.length})
-      for (double fy : {-0.5 * foot.width, 0.5 * foot.width}) {
-        const Eigen::Vector3d corner = sole * Eigen::Vector3d(fx, fy, 0);
-        ahead = std::max(ahead, corner.x());
-        if (corner.x() > toe - foot.length && corner.x() < toe) inner = std::min(inner, corner.y());
-      }
+    for (const Eigen::Vector2d& c : robot::footprint_corners(foot, Foot::left, {}, 0.0)) {
+      const Eigen::Vector3d corner = sole * Eigen::Vector3d(c.x(), c.y(), 0);
+      ahead = std::max(ahead, corner.x());
+      if (corner.x() > toe - foot.length && corner.x() < toe) inner = std::min(inner, corner.y());
+    }
   }
   EXPECT_LT(ahead, toe + 0.012);   // 11.1 cm ahead of the stance sole (the inner heel pivot: 12.3)
-  EXPECT_GT(inner, 0.5 * foot.width);   // never over the stance foot (its outer edge)
+  EXPECT_GT(inner, robot::footprint_corners(foot, Foot::right, {}, 0.0)[2].y());   // never over the stance foot (its outer edge)
 }
 
 TEST_F(Collisions, StepOverTheSixCentimetreBarAfterATStep) {
@@ -223,6 +229,27 @@ TEST_F(Collisions, StepOverTheSixCentimetreBarAfterATStep) {
     EXPECT_GT(e.sole_pose(Foot::left).translation().x() - 0.06, 0.195);    // both heels beyond the bar
     EXPECT_GT(e.sole_pose(Foot::right).translation().x() - 0.06, 0.195);
     EXPECT_LT(e.max_ik_error(), 0.002);
+  }
+}
+
+TEST_F(Collisions, TurningWalksOfDrawnRobotsKeepTheirFeetApart) {
+  // The true robot's joint offsets (1.2 deg per joint) shift a swinging foot by several mm
+  // toward the stance foot, which the controller does not know. Feet standing apart leave 1.9 cm
+  // (the foot box lies 6 mm outward of the ankle); a turning step is clipped to the controller's
+  // foot clearance. With 1 mm of it, 6 of 20 drawn robots touched feet turning in place.
+  const Scene scene = scene_with({});
+  for (const WalkCommand& walk : {WalkCommand{1, 0.1, 0, 0}, WalkCommand{1, 0.0, 0, 0.4}, WalkCommand{1, 0.05, 0, 0.3}}) {
+    int touched = 0;
+    for (uint64_t seed = 1; seed <= 20; ++seed) {
+      RobotErrorModel errors;
+      errors.seed = seed;
+      const TrueRobot drawn = TrueRobot::draw(nominal, errors);
+      WalkingEngine e(drawn, scene, WalkingParams{}, seed);
+      ASSERT_TRUE(e.command(walk).accepted);
+      run_for(e, 8.0);
+      touched += e.counters().self_collisions > 0;
+    }
+    EXPECT_EQ(touched, 0) << "vx " << walk.vx << " vtheta " << walk.vtheta;
   }
 }
 

@@ -256,8 +256,8 @@
   </joint>
   <link name="l_ankle">
     <inertial><origin xyz="0.02 0 -0.03" rpy="0 0 0"/><mass value="0.17"/><inertia ixx="0.00017" ixy="0" ixz="0" iyy="0.00017" iyz="0" izz="0.00017"/></inertial>
-    <visual name="l_ankle_box0"><origin xyz="0.02 0 -0.02511" rpy="0 0 0"/><geometry><box size="0.16 0.088 0.03"/></geometry><material name="white"/></visual>
-    <collision name="l_ankle_box0"><origin xyz="0.02 0 -0.02511" rpy="0 0 0"/><geometry><box size="0.16 0.088 0.03"/></geometry></collision>
+    <visual name="l_ankle_box0"><origin xyz="0.02 0.006 -0.02511" rpy="0 0 0"/><geometry><box size="0.16 0.088 0.03"/></geometry><material name="white"/></visual>
+    <collision name="l_ankle_box0"><origin xyz="0.02 0.006 -0.02511" rpy="0 0 0"/><geometry><box size="0.16 0.088 0.03"/></geometry></collision>
     <visual name="l_ankle_box1"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.05 0.05 0.03"/></geometry><material name="grey"/></visual>
     <collision name="l_ankle_box1"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.05 0.05 0.03"/></geometry></collision>
   </link>
@@ -325,8 +325,8 @@
   </joint>
   <link name="r_ankle">
     <inertial><origin xyz="0.02 0 -0.03" rpy="0 0 0"/><mass value="0.17"/><inertia ixx="0.00017" ixy="0" ixz="0" iyy="0.00017" iyz="0" izz="0.00017"/></inertial>
-    <visual name="r_ankle_box0"><origin xyz="0.02 0 -0.02511" rpy="0 0 0"/><geometry><box size="0.16 0.088 0.03"/></geometry><material name="white"/></visual>
-    <collision name="r_ankle_box0"><origin xyz="0.02 0 -0.02511" rpy="0 0 0"/><geometry><box size="0.16 0.088 0.03"/></geometry></collision>
+    <visual name="r_ankle_box0"><origin xyz="0.02 -0.006 -0.02511" rpy="0 0 0"/><geometry><box size="0.16 0.088 0.03"/></geometry><material name="white"/></visual>
+    <collision name="r_ankle_box0"><origin xyz="0.02 -0.006 -0.02511" rpy="0 0 0"/><geometry><box size="0.16 0.088 0.03"/></geometry></collision>
     <visual name="r_ankle_box1"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.05 0.05 0.03"/></geometry><material name="grey"/></visual>
     <collision name="r_ankle_box1"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.05 0.05 0.03"/></geometry></collision>
   </link>

@@ -57,19 +57,35 @@ std::optional<std::string> height_range_violation(const StepRange& r, double hei
   return outside("height", height, r.height_min, r.height_max, format_cm);
 }
 
-std::array<Vector2d, 4> footprint_corners(const Footprint& f, const geometry::Pose2& at, double grow) {
+Vector2d Footprint::centre_at(Foot foot, const geometry::Pose2& sole) const {
+  const Vector2d c = centre(foot);
+  const double cs = std::cos(sole.theta), sn = std::sin(sole.theta);
+  return {sole.x + cs * c.x() - sn * c.y(), sole.y + sn * c.x() + cs * c.y()};
+}
+
+bool Footprint::contains(Foot foot, const geometry::Pose2& sole, const Vector2d& point, double grow) const {
+  const Vector2d d = point - centre_at(foot, sole);
+  const double cs = std::cos(sole.theta), sn = std::sin(sole.theta);
+  const double along = cs * d.x() + sn * d.y(), across = -sn * d.x() + cs * d.y();
+  return std::abs(along) <= 0.5 * length + grow && std::abs(across) <= 0.5 * width + grow;
+}
+
+std::array<Vector2d, 4> footprint_corners(const Footprint& f, Foot which, const geometry::Pose2& at, double grow) {
   const double hx = 0.5 * f.length + grow, hy = 0.5 * f.width + grow;
+  const Vector2d centre = f.centre(which);
   const double c = std::cos(at.theta), s = std::sin(at.theta);
-  const double local[4][2] = {{f.center_x - hx, -hy}, {f.center_x + hx, -hy}, {f.center_x + hx, hy}, {f.center_x - hx, hy}};
+  const double local[4][2] = {{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}};
   std::array<Vector2d, 4> out;
-  for (int i = 0; i < 4; ++i)
-    out[i] = Vector2d(at.x + c * local[i][0] - s * local[i][1], at.y + s * local[i][0] + c * local[i][1]);
+  for (int i = 0; i < 4; ++i) {
+    const double u = centre.x() + local[i][0], v = centre.y() + local[i][1];
+    out[i] = Vector2d(at.x + c * u - s * v, at.y + s * u + c * v);
+  }
   return out;
 }
 
 bool footprints_overlap(const geometry::Pose2& outward, const Footprint& foot, double clearance) {
   const double half = 0.5 * clearance;
-  return quads_overlap(footprint_corners(foot, {}, half), footprint_corners(foot, outward, half));
+  return quads_overlap(footprint_corners(foot, Foot::right, {}, half), footprint_corners(foot, Foot::left, outward, half));
 }
 
 }  // namespace humanav::robot

@@ -7,12 +7,12 @@ namespace humanav::footstep_planner {
 namespace {
 
 
-// The nao.md reference steps (swing relative to the right stance foot). Steps 5 and 6 overlap the
-// URDF's centred foot boxes; the controller would move them outward by 0.2 and 1.3 cm
-// (docs/walking.md, "Foot-collision clipping"), so the planner uses the clipped displacement:
-// what it plans is what the robot does.
+// The nao.md reference steps (swing relative to the right stance foot). Step 6's heel comes within
+// the controller's foot clearance (8 mm) of the stance foot; the controller would move it outward
+// by 1 cm (docs/walking.md, "Foot-collision clipping"), so the planner uses the clipped
+// displacement: what it plans is what the robot does.
 constexpr double kReferenceSteps[12][3] = {{0, .16, 0},      {.08, .09, 0},  {-.04, .09, 0},   {0, .12, 0},
-                                           {.05, .14, 0},    {.01, .132, -.5}, {.015, .113, .5}, {.04, .12, .3},
+                                           {.05, .14, 0},    {.01, .13, -.5}, {.015, .11, .5}, {.04, .12, .3},
                                            {-.03, .12, .5},  {.06, .12, 0},  {.04, .10, 0},    {-.02, .12, 0}};
 
 }  // namespace

@@ -68,7 +68,7 @@ HeuristicParams HeuristicParams::for_actions(const ActionSet& set) {
   }
   p.v_max = v;
   p.turn_rate = max_turn_rate(set);
-  p.foot_width = EngineLimits{}.foot_width;
+  p.foot_width = EngineLimits{}.foot.width;
   if (set.t_step_index() && std::isfinite(min_macro_time)) {
     // distance-equivalent excess: time x v_max minus the progress the T-step and macro make
     double max_progress = 0;

@@ -98,15 +98,11 @@ class SweepGrid {
   }
 
   /// Leaves out the cells under a resting foot (grown by mask_grow).
-  void mask_footprint(const Pose2& sole, const EngineLimits& l) {
-    const double hx = 0.5 * l.foot_length + o_.mask_grow, hy = 0.5 * l.foot_width + o_.mask_grow;
-    const double c = std::cos(sole.theta), s = std::sin(sole.theta);
+  void mask_footprint(Foot foot, const Pose2& sole, const EngineLimits& l) {
     for (int iy = 0; iy < ny_; ++iy)
-      for (int ix = 0; ix < nx_; ++ix) {
-        const double dx = centre_x(ix) - sole.x, dy = centre_y(iy) - sole.y;
-        const double u = c * dx + s * dy - l.foot_center_x, v = -s * dx + c * dy;
-        if (std::abs(u) <= hx && std::abs(v) <= hy) masked_.push_back(static_cast<size_t>(iy) * nx_ + ix);
-      }
+      for (int ix = 0; ix < nx_; ++ix)
+        if (l.foot.contains(foot, sole, {centre_x(ix), centre_y(iy)}, o_.mask_grow))
+          masked_.push_back(static_cast<size_t>(iy) * nx_ + ix);
   }
 
   /// Min filter of radius safety_cells over the unmasked cells, then the masked cells dropped.
@@ -213,7 +209,7 @@ class Animator {
     Pose3 frame = Pose3::Identity();
     auto start_sweep = [&] {
       frame = engine.sole_pose(engine.stance_foot()).inverse();
-      for (Foot f : {Foot::left, Foot::right}) grid.mask_footprint(geometry::to_pose2(frame * engine.sole_pose(f)), limits_);
+      for (Foot f : {Foot::left, Foot::right}) grid.mask_footprint(f, geometry::to_pose2(frame * engine.sole_pose(f)), limits_);
     };
     if (a.first == 0) start_sweep();
     const int64_t dt_ns = static_cast<int64_t>(o_.dt * 1e9);
@@ -226,7 +222,7 @@ class Animator {
         ++landed;
         if (landed == a.first) start_sweep();
         if (landed > a.first && landed <= a.last)
-          for (Foot f : {Foot::left, Foot::right}) grid.mask_footprint(geometry::to_pose2(frame * engine.sole_pose(f)), limits_);
+          for (Foot f : {Foot::left, Foot::right}) grid.mask_footprint(f, geometry::to_pose2(frame * engine.sole_pose(f)), limits_);
       }
     }
     if (landed < a.last) throw std::runtime_error("an IHM animation did not finish");
@@ -240,7 +236,7 @@ class Animator {
     sim::Scene scene = floor_scene(a);
     sim::WalkingEngine engine(exact_, scene, params_);
     const Pose3 frame = engine.sole_pose(Foot::right).inverse();
-    for (Foot f : {Foot::left, Foot::right}) grid.mask_footprint(geometry::to_pose2(frame * engine.sole_pose(f)), limits_);
+    for (Foot f : {Foot::left, Foot::right}) grid.mask_footprint(f, geometry::to_pose2(frame * engine.sole_pose(f)), limits_);
     rasterise(engine, frame, grid);
     return grid.finish();
   }
@@ -308,15 +304,11 @@ MacroFeet macro_feet(const Pose2& right_start, const Pose2& left_start, const Ac
 }
 
 /// Axis-aligned bounds (x0, y0, x1, y1) of footprints grown by `grow`.
-std::array<double, 4> bounds_of(const std::vector<Pose2>& soles, const EngineLimits& l, double grow) {
+std::array<double, 4> bounds_of(const std::vector<std::pair<Foot, Pose2>>& soles, const EngineLimits& l, double grow) {
   std::array<double, 4> b{1e9, 1e9, -1e9, -1e9};
-  for (const auto& s : soles)
-    for (double u : {-0.5 * l.foot_length - grow, 0.5 * l.foot_length + grow})
-      for (double v : {-0.5 * l.foot_width - grow, 0.5 * l.foot_width + grow}) {
-        const double x = s.x + std::cos(s.theta) * (u + l.foot_center_x) - std::sin(s.theta) * v;
-        const double y = s.y + std::sin(s.theta) * (u + l.foot_center_x) + std::cos(s.theta) * v;
-        b = {std::min(b[0], x), std::min(b[1], y), std::max(b[2], x), std::max(b[3], y)};
-      }
+  for (const auto& [foot, sole] : soles)
+    for (const Eigen::Vector2d& p : robot::footprint_corners(l.foot, foot, sole, grow))
+      b = {std::min(b[0], p.x()), std::min(b[1], p.y()), std::max(b[2], p.x()), std::max(b[3], p.y())};
   return b;
 }
 
@@ -389,10 +381,10 @@ IhmSet generate_ihms(const ActionSet& full, const IhmGeneratorOptions& o,
       anim.last = 3;
       anim.steps.push_back(engine_step(Foot::left, {0, kStandingSeparation, 0}, ActionKind::planar));
       if (m.kind == ActionKind::onto) {
-        const auto b = bounds_of({feet.lead, feet.trail}, limits, 0.015);
+        const auto b = bounds_of({{Foot::left, feet.lead}, {Foot::right, feet.trail}}, limits, 0.015);
         anim.platform = std::array<double, 5>{b[0], b[1], b[2], b[3], h};
       } else if (m.kind == ActionKind::down) {
-        const auto b = bounds_of({right_start, left_start, feet.t_foot}, limits, 0.015);
+        const auto b = bounds_of({{Foot::right, right_start}, {Foot::left, left_start}, {Foot::right, feet.t_foot}}, limits, 0.015);
         anim.platform = std::array<double, 5>{b[0], b[1], b[2], b[3], -h};
       }
       SweepGrid grid(o);
@@ -420,6 +412,16 @@ uint64_t motion_fingerprint(const IhmGeneratorOptions& o) {
   for (double v : {o.resolution, o.dt, o.point_spacing, o.mask_grow, o.extent_min_x, o.extent_max_x, o.extent_min_y, o.extent_max_y})
     mix(v, 1e-6);
   mix(o.safety_cells, 1);
+  // the body that sweeps: every collision shape of the robot model (a changed URDF box changes the IHMs)
+  const robot::RobotModel model = robot::RobotModel::nao();
+  for (const robot::Link& link : model.links())
+    for (const robot::Shape& shape : link.shapes) {
+      mix(static_cast<double>(shape.kind), 1);
+      for (int i = 0; i < 3; ++i) mix(shape.size[i], 1e-6), mix(shape.origin.translation()[i], 1e-6);
+      for (int i = 0; i < 9; ++i) mix(shape.origin.linear()(i / 3, i % 3), 1e-6);
+    }
+  const EngineLimits limits;   // the footprint masks the resting feet
+  for (double v : {limits.foot.length, limits.foot.width, limits.foot.center_x, limits.foot.outward_y}) mix(v, 1e-6);
   const sim::GaitParams gait = sim::WalkingParams{}.gait;
   const sim::GaitState standing = sim::standing_state(Foot::right, gait);
   const ActionSet actions = ActionSet::nao();

@@ -84,14 +84,14 @@ std::array<Pose2, 2> FootstepPlanner::standing_soles(const Pose2& centre) {
 
 bool FootstepPlanner::too_sparse(const FootprintSupport& s, double grow, double resolution) const {
   if (!(options_.min_known_share > 0) || s.known == 0) return false;
-  const double cells = (limits_.foot_length + 2 * grow) * (limits_.foot_width + 2 * grow) / (resolution * resolution);
+  const double cells = (limits_.foot.length + 2 * grow) * (limits_.foot.width + 2 * grow) / (resolution * resolution);
   return s.known < options_.min_known_share * cells;
 }
 
 std::optional<std::string> FootstepPlanner::standing_problem(const TerrainMap& map, const Pose2& centre, double* z) const {
   const auto [right, left] = standing_soles(centre);
-  auto r = footprint_support(map, right, limits_, options_.footprint_grow);
-  auto l = footprint_support(map, left, limits_, options_.footprint_grow);
+  auto r = footprint_support(map, right, Foot::right, limits_, options_.footprint_grow);
+  auto l = footprint_support(map, left, Foot::left, limits_, options_.footprint_grow);
   if (too_sparse(r, options_.footprint_grow, map.resolution)) r.known = 0;
   if (too_sparse(l, options_.footprint_grow, map.resolution)) l.known = 0;
   if (!r.flat(options_.flatness)) return "right footprint not flat (" + fmt_cm(r.top - r.bottom) + " of relief)";
@@ -138,8 +138,8 @@ struct FootstepPlanner::Move {
   GridPose grid;            // of `to` (always on the grid: every landing is snapped)
 };
 
-// The support under a landing depends on the landing pose alone (the foot box is symmetric), and
-// the search reaches each landing from many states: computed once per plan. A dense array over
+// The support under a landing depends on the landing pose and the foot (the foot box lies 6 mm
+// outward of the sole), and the search reaches each landing from many states: computed once per plan. A dense array over
 // the state grid, allocated zeroed by calloc (untouched pages cost nothing); none for huge maps.
 struct FootstepPlanner::SupportCache {
   struct Entry {
@@ -149,12 +149,13 @@ struct FootstepPlanner::SupportCache {
   SupportCache(const TerrainMap& map, double cell, int bins) : bins_(bins) {
     x0_ = static_cast<int>(std::floor(map.origin_x / cell)) - 2, y0_ = static_cast<int>(std::floor(map.origin_y / cell)) - 2;
     nx_ = static_cast<int>(std::ceil(map.max_x() / cell)) + 2 - x0_, ny_ = static_cast<int>(std::ceil(map.max_y() / cell)) + 2 - y0_;
-    const size_t n = static_cast<size_t>(nx_) * ny_ * bins_;
+    const size_t n = static_cast<size_t>(nx_) * ny_ * bins_ * 2;
     if (n * sizeof(Entry) <= (size_t{256} << 20)) entries_.reset(static_cast<Entry*>(std::calloc(n, sizeof(Entry))));
   }
-  Entry* find(int ix, int iy, int bin) {
+  Entry* find(int ix, int iy, int bin, Foot foot) {
     if (!entries_ || ix < x0_ || iy < y0_ || ix >= x0_ + nx_ || iy >= y0_ + ny_) return nullptr;
-    return &entries_.get()[(static_cast<size_t>(iy - y0_) * nx_ + (ix - x0_)) * bins_ + bin];
+    const size_t cell = static_cast<size_t>(iy - y0_) * nx_ + (ix - x0_);
+    return &entries_.get()[(cell * bins_ + bin) * 2 + (foot == Foot::left ? 1 : 0)];
   }
 
  private:
@@ -238,14 +239,14 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
     pose = {landed.ix * tables.cell, landed.iy * tables.cell, tables.theta[landed.bin]};
     return true;
   };
-  auto support_at = [&](const Pose2& sole, const GridPose& at, double reference_z, double& z, std::string& bad,
-                        double grow) {
+  auto support_at = [&](const Pose2& sole, Foot foot, const GridPose& at, double reference_z, double& z,
+                        std::string& bad, double grow) {
     FootprintSupport s;
-    auto* cached = cache && grow == options_.footprint_grow ? cache->find(at.ix, at.iy, at.bin) : nullptr;
+    auto* cached = cache && grow == options_.footprint_grow ? cache->find(at.ix, at.iy, at.bin, foot) : nullptr;
     if (cached && cached->known_plus_one > 0) {
       s.top = cached->top, s.bottom = cached->bottom, s.known = cached->known_plus_one - 1;
     } else {
-      s = footprint_support(map, sole, limits_, grow, &summary);
+      s = footprint_support(map, sole, foot, limits_, grow, &summary);
       if (cached) *cached = {static_cast<float>(s.top), static_cast<float>(s.bottom), s.known + 1};
     }
     if (too_sparse(s, grow, map.resolution)) s.known = 0;   // unknown: free, level
@@ -267,7 +268,7 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
     if (!place(tables.landing, grid, from.sole, swing, a.step, out.grid, landing))
       return fail([] { return std::string("outside the controller's limits on the state grid"); });
     double z = 0;
-    if (!support_at(landing, out.grid, from.z, z, bad, options_.footprint_grow)) return fail([&] { return bad; });
+    if (!support_at(landing, swing, out.grid, from.z, z, bad, options_.footprint_grow)) return fail([&] { return bad; });
     const double dz = z - from.z;
     if (dz < a.dz_min || dz > a.dz_max) return fail([&] { return "height difference " + fmt_cm(dz) + " (eq. 5.4)"; });
     const InverseHeightmap* ihm = ihms_.find({index, from.context, 0});
@@ -281,7 +282,7 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
   GridPose lead_grid;
   if (!place(tables.landing, grid, from.sole, swing, a.lead, lead_grid, out.lead))
     return fail([] { return std::string("lead step outside the controller's limits on the state grid"); });
-  if (!support_at(out.lead, lead_grid, from.z, out.z_lead, bad, grow))
+  if (!support_at(out.lead, swing, lead_grid, from.z, out.z_lead, bad, grow))
     return fail([&] { return "lead " + bad; });
   const double dz = out.z_lead - from.z;
   if (dz < a.dz_min || dz > a.dz_max) return fail([&] { return "lead height difference " + fmt_cm(dz) + " (eq. 5.4)"; });
@@ -289,7 +290,7 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
   if (!place(tables.trail, &lead_grid, out.lead, from.stance, a.trail, out.grid, trail))
     return fail([] { return std::string("trail step outside the controller's limits on the state grid"); });
   double z_trail = 0;
-  if (!support_at(trail, out.grid, out.z_lead, z_trail, bad, grow))
+  if (!support_at(trail, from.stance, out.grid, out.z_lead, z_trail, bad, grow))
     return fail([&] { return "trail " + bad; });
   if (std::abs(z_trail - out.z_lead) > actions_[0].dz_max)
     return fail([&] { return "trail lands " + fmt_cm(z_trail - out.z_lead) + " off the lead"; });

@@ -34,23 +34,21 @@ TerrainMap with_ground_under_feet(const FootstepPlanner& planner, const TerrainM
   const EngineLimits& l = planner.limits();
   const double grow = planner.options().footprint_grow;
   const auto soles = FootstepPlanner::standing_soles(centre);
+  const Foot feet[2] = {Foot::right, Foot::left};   // standing_soles' order
   double ground = measured_z, off = std::numeric_limits<double>::infinity();
-  for (const Pose2& sole : soles) {
-    const auto s = footprint_support(map, sole, l, grow);
+  for (int k = 0; k < 2; ++k) {
+    const auto s = footprint_support(map, soles[k], feet[k], l, grow);
     if (!s.known) continue;
     for (double h : {s.top, s.bottom})
       if (std::abs(h - measured_z) < off) ground = h, off = std::abs(h - measured_z);
   }
   TerrainMap out = map;
-  const double hx = 0.5 * l.foot_length + grow, hy = 0.5 * l.foot_width + grow, reach = std::hypot(hx, hy) + std::abs(l.foot_center_x);
-  for (const Pose2& sole : soles) {
-    const double c = std::cos(sole.theta), s = std::sin(sole.theta);
-    for (int iy = std::max(0, out.cell_y(sole.y - reach)); iy <= std::min(out.height - 1, out.cell_y(sole.y + reach)); ++iy)
-      for (int ix = std::max(0, out.cell_x(sole.x - reach)); ix <= std::min(out.width - 1, out.cell_x(sole.x + reach)); ++ix) {
-        const double dx = out.centre_x(ix) - sole.x, dy = out.centre_y(iy) - sole.y;
-        const double along = c * dx + s * dy - l.foot_center_x, across = -s * dx + c * dy;
-        if (std::abs(along) <= hx && std::abs(across) <= hy) out.at(ix, iy) = static_cast<float>(ground);
-      }
+  const double reach = std::hypot(0.5 * l.foot.length + grow, 0.5 * l.foot.width + grow);
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::Vector2d c = l.foot.centre_at(feet[k], soles[k]);
+    for (int iy = std::max(0, out.cell_y(c.y() - reach)); iy <= std::min(out.height - 1, out.cell_y(c.y() + reach)); ++iy)
+      for (int ix = std::max(0, out.cell_x(c.x() - reach)); ix <= std::min(out.width - 1, out.cell_x(c.x() + reach)); ++ix)
+        if (l.foot.contains(feet[k], soles[k], {out.centre_x(ix), out.centre_y(iy)}, grow)) out.at(ix, iy) = static_cast<float>(ground);
   }
   return out;
 }

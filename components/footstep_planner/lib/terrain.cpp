@@ -243,11 +243,12 @@ bool row_span(const TerrainMap& map, int iy, double cx, double cy, double c, dou
 
 }  // namespace
 
-FootprintSupport footprint_support(const TerrainMap& map, const Pose2& sole, const EngineLimits& limits, double grow,
-                                   const TerrainIndex* index) {
-  const double hx = 0.5 * limits.foot_length + grow, hy = 0.5 * limits.foot_width + grow;
+FootprintSupport footprint_support(const TerrainMap& map, const Pose2& sole, Foot foot, const EngineLimits& limits,
+                                   double grow, const TerrainIndex* index) {
+  const double hx = 0.5 * limits.foot.length + grow, hy = 0.5 * limits.foot.width + grow;
   const double c = std::cos(sole.theta), s = std::sin(sole.theta);
-  const double cx = sole.x + c * limits.foot_center_x, cy = sole.y + s * limits.foot_center_x;
+  const Eigen::Vector2d centre = limits.foot.centre_at(foot, sole);
+  const double cx = centre.x(), cy = centre.y();
   const double ex = std::abs(c) * hx + std::abs(s) * hy, ey = std::abs(s) * hx + std::abs(c) * hy;
   FootprintSupport out;
   out.top = -std::numeric_limits<double>::infinity();

@@ -49,7 +49,7 @@ int probe(const FootstepPlanner& planner, const TerrainMap& map, char** argv) {
   from.sole = {std::atof(argv[3]), std::atof(argv[4]), std::atof(argv[5]) * kDeg};
   from.stance = std::string(argv[6]) == "left" ? Foot::left : Foot::right;
   from.context = Context::together;
-  const FootprintSupport support = footprint_support(map, from.sole, planner.limits(), planner.options().footprint_grow);
+  const FootprintSupport support = footprint_support(map, from.sole, from.stance, planner.limits(), planner.options().footprint_grow);
   from.z = support.top;
   std::cout << "stance " << foot_name(from.stance) << " z " << from.z << " (relief " << support.top - support.bottom
             << ", " << support.known << " known cells)\n";

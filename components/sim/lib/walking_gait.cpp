@@ -134,7 +134,7 @@ GaitPhase plan_step(const GaitState& state, const RelativeFootstep& step, bool s
   if (timing.pivot_on_inner_edge) {
     const Footprint foot;   // the inner side of the swing foot faces the stance foot
     const double inner = step.swing_foot == Foot::left ? -1.0 : 1.0;
-    p.swing_pivot = Eigen::Vector3d(0, inner * 0.5 * foot.width, 0);
+    p.swing_pivot = Eigen::Vector3d(0, foot.centre(step.swing_foot).y() + inner * 0.5 * foot.width, 0);
   }
   p.duration = timing.duration;
   p.double_support = timing.double_support_fraction * timing.duration;

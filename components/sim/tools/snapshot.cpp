@@ -20,8 +20,6 @@ using geometry::Pose3;
 
 namespace {
 
-constexpr double kFootLength = 0.16, kFootWidth = 0.088, kFootCentreAhead = 0.02;   // nao.md, URDF foot box
-
 uint32_t mix_bits(uint32_t x) {
   x ^= x >> 16;
   x *= 0x7feb352dU;
@@ -48,13 +46,13 @@ struct TopViewFrame {
 void draw_robot(cv::Mat& rgb, const TopViewFrame& frame, const robot::RobotModel& robot, const std::vector<Pose3>& world_from_link) {
   const cv::Scalar outline(255, 240, 0), heading(255, 40, 40);
   const int thickness = std::max(1, rgb.cols / 450);
-  for (const char* sole : {"l_sole", "r_sole"}) {
+  for (auto [sole, foot] : {std::pair{"l_sole", robot::Foot::left}, {"r_sole", robot::Foot::right}}) {
     auto link = robot.find_link(sole);
     if (!link) continue;
     const Pose3& pose = world_from_link[*link];
     std::vector<cv::Point> corners;
-    for (auto [sx, sy] : {std::pair{1, 1}, {1, -1}, {-1, -1}, {-1, 1}})
-      corners.push_back(frame.pixel(pose * Eigen::Vector3d(kFootCentreAhead + sx * 0.5 * kFootLength, sy * 0.5 * kFootWidth, 0)));
+    for (const Eigen::Vector2d& c : robot::footprint_corners(robot::Footprint{}, foot, {}, 0.0))
+      corners.push_back(frame.pixel(pose * Eigen::Vector3d(c.x(), c.y(), 0)));
     cv::polylines(rgb, corners, true, outline, thickness, cv::LINE_AA);
   }
   const Pose3& torso = world_from_link[robot.root_link()];

@@ -141,10 +141,7 @@ void draw(const TerrainMap& map, const std::vector<std::pair<Problem, PlanResult
   for (const auto& [p, r] : plans) {
     for (const auto& s : r.steps()) {
       std::vector<cv::Point> quad;
-      for (auto [u, v] : {std::pair{-0.08, -0.044}, {0.08, -0.044}, {0.08, 0.044}, {-0.08, 0.044}}) {
-        const double c = std::cos(s.pose.theta), sn = std::sin(s.pose.theta);
-        quad.push_back(px(s.pose.x + c * (u + l.foot_center_x) - sn * v, s.pose.y + sn * (u + l.foot_center_x) + c * v));
-      }
+      for (const Eigen::Vector2d& c : humanav::robot::footprint_corners(l.foot, s.foot, s.pose, 0.0)) quad.push_back(px(c.x(), c.y()));
       const cv::Scalar colour = s.kind == ActionKind::planar ? (s.foot == Foot::left ? cv::Scalar(200, 80, 0) : cv::Scalar(0, 140, 0))
                                                              : cv::Scalar(0, 0, 220);
       cv::polylines(img, quad, true, colour, 1, cv::LINE_AA);

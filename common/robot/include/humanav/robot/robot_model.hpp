@@ -27,7 +27,7 @@ enum class JointType { revolute, prismatic, fixed };
 struct Shape {
   enum class Kind { box, cylinder, sphere, capsule };
   Kind kind;
-  Eigen::Vector3d size;   // box: x y z extents; cylinder/capsule: radius, length (axis z), -; sphere: radius
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();   // box: x y z extents; cylinder/capsule: radius, length (axis z), -; sphere: radius
   Pose3 origin;
   std::string name;
   std::string material;   // visual material name

@@ -5,6 +5,7 @@
 // stance foot (y to the left, "outward"); a right swing foot is checked mirrored.
 
 #include <humanav/geometry/se3.hpp>
+#include <humanav/robot/odometry.hpp>
 
 #include <Eigen/Core>
 
@@ -39,9 +40,19 @@ struct NaoStepLimits {
   StepRange down{-0.14, 0.12, 0.088, 0.22, -M_PI / 2 - 0.2, M_PI / 2 + 0.2, -0.07, 0.07};
 };
 
-/// The sole's footprint in the sole frame (URDF foot box: 0.16 x 0.088 m, centred 2 cm ahead).
+/// The sole's footprint in the sole frame: the URDF foot box, 0.16 x 0.088 m, centred 2 cm ahead
+/// of the ankle and `outward_y` (6 mm) to the foot's outer side. The Nao's foot reaches farther
+/// outward than inward of the ankle (its FSRs: 3 cm out, 2.3 cm in; the Nao footstep planner's
+/// footprint origin shift of 6 mm), so feet standing 9.5 cm apart leave 1.9 cm between them.
 struct Footprint {
-  double length = 0.16, width = 0.088, center_x = 0.02;
+  double length = 0.16, width = 0.088, center_x = 0.02, outward_y = 0.006;
+
+  /// The footprint's centre in the sole frame of `foot` (+y is the left foot's outer side).
+  Eigen::Vector2d centre(Foot foot) const { return {center_x, foot == Foot::left ? outward_y : -outward_y}; }
+  /// The centre of `foot`'s footprint with its sole at `sole`, in the frame `sole` is given in.
+  Eigen::Vector2d centre_at(Foot foot, const geometry::Pose2& sole) const;
+  /// Whether `point` (in the frame `sole` is given in) lies on the footprint grown by `grow`.
+  bool contains(Foot foot, const geometry::Pose2& sole, const Eigen::Vector2d& point, double grow) const;
 };
 
 /// "3.2 cm", "0.45 rad": units in the reasons a step is refused.
@@ -56,11 +67,13 @@ bool within_step_range(const StepRange& range, const geometry::Pose2& outward);
 /// Why `height` leaves [height_min, height_max], or nullopt.
 std::optional<std::string> height_range_violation(const StepRange& range, double height);
 
-/// Corners of `foot` placed at `sole`, grown by `grow` on each side.
-std::array<Eigen::Vector2d, 4> footprint_corners(const Footprint& foot, const geometry::Pose2& sole, double grow);
+/// Corners of the footprint of `which` foot with its sole at `sole`, grown by `grow` on each side.
+std::array<Eigen::Vector2d, 4> footprint_corners(const Footprint& foot, Foot which, const geometry::Pose2& sole,
+                                                 double grow);
 
-/// Whether the swing footprint at `outward` overlaps the stance footprint at the origin when both
-/// are grown by half of `clearance` (the controller's foot-collision clipping would then move it).
+/// Whether the left swing footprint at `outward` overlaps the right stance footprint at the origin
+/// when both are grown by half of `clearance` (the controller's foot-collision clipping would
+/// then move it).
 bool footprints_overlap(const geometry::Pose2& outward, const Footprint& foot, double clearance);
 
 }  // namespace humanav::robot

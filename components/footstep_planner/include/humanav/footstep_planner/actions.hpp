@@ -85,11 +85,13 @@ struct EngineLimits {
   StepRange t_step = robot::NaoStepLimits{}.t_step;
   StepRange special = robot::NaoStepLimits{}.onto;   // over, onto, down share x, y, theta; onto/down the heights
   double special_height = 0.07;  // |height| of onto / down (thesis 5.4: [-7, 7] cm)
-  // Footprint of the URDF foot box in the sole frame (0.16 x 0.088 m, centred 2 cm ahead of the
-  // ankle) and the clearance the controller's foot-collision clipping keeps between the feet.
-  double foot_length = 0.16, foot_width = 0.088, foot_center_x = 0.02, foot_clearance = 0.001;
+  // Footprint of the URDF foot box in the sole frame (robot::Footprint: 0.16 x 0.088 m, centred
+  // 2 cm ahead of the ankle and 6 mm outward) and the clearance the controller's foot-collision
+  // clipping keeps between the feet.
+  robot::Footprint foot;
+  double foot_clearance = 0.008;
 
-  robot::Footprint footprint() const { return {foot_length, foot_width, foot_center_x}; }
+  const robot::Footprint& footprint() const { return foot; }
   const StepRange& range(ActionKind k) const {
     return k == ActionKind::planar ? planar : k == ActionKind::t_step ? t_step : special;
   }

@@ -91,8 +91,8 @@ class TerrainIndex {
   size_t at(int x, int y) const { return static_cast<size_t>(y) * (map_->width + 1) + x; }
 };
 
-/// Heights under the foot box (EngineLimits::foot_*) grown by `grow` on each side.
-FootprintSupport footprint_support(const TerrainMap& map, const Pose2& sole, const EngineLimits& limits, double grow,
-                                   const TerrainIndex* index = nullptr);
+/// Heights under the foot box of `foot` (EngineLimits::foot) at `sole`, grown by `grow` on each side.
+FootprintSupport footprint_support(const TerrainMap& map, const Pose2& sole, Foot foot, const EngineLimits& limits,
+                                   double grow, const TerrainIndex* index = nullptr);
 
 }  // namespace humanav::footstep_planner

@@ -30,7 +30,11 @@ struct ControllerLimits {
   // Velocity walking (Appendix B: up to 10 cm/s).
   double max_speed = 0.10, max_backward_speed = 0.06, max_lateral_speed = 0.05, max_turn_rate = 0.4;
   Footprint footprint;
-  double foot_clearance = 0.001;     // the clipping keeps the footprints this far apart (m)
+  // The clipping keeps the footprints this far apart (m): a margin for the joint offsets of a real
+  // robot, which the controller does not know. With 1 mm, turning steps of 6 of 20 drawn robots
+  // (1.2 deg per joint) touched feet in the air; with 8 mm none did
+  // (Collisions.TurningWalksOfDrawnRobotsKeepTheirFeetApart).
+  double foot_clearance = 0.008;
 
   const StepRange& range(FootstepAction a) const;
 };
