@@ -52,8 +52,8 @@ find_package(octomap REQUIRED)
 humanav_library(humanav_msg_octomap SOURCES src/octomap.cpp DEPS humanav_msgs ${OCTOMAP_LIBRARIES})
 target_include_directories(humanav_msg_octomap PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 
-# Robot-level conversions (calibration).
-humanav_library(humanav_msg_robot SOURCES src/calibration.cpp DEPS humanav_msg_conv humanav_robot)
+# Robot-level conversions (calibration, feet and footstep actions).
+humanav_library(humanav_msg_robot SOURCES src/calibration.cpp src/footstep.cpp DEPS humanav_msg_conv humanav_robot)
 
 # Projected 2D maps (OccupancyGrid <-> grid::Grid2D).
 humanav_library(humanav_msg_grid SOURCES src/grid.cpp DEPS humanav_msgs humanav_grid)

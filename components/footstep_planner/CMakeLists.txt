@@ -9,5 +9,5 @@ humanav_library(humanav_footstep_planner
 humanav_library(humanav_footstep_ihm SOURCES lib/ihm_generator.cpp DEPS humanav_footstep_planner humanav_sim)
 add_subdirectory(tools)
 humanav_executable(humanav_footstep_planner_node SOURCES node.cpp
-  DEPS humanav_footstep_ihm humanav_runtime humanav_msg_heightmap humanav_msg_conv)
+  DEPS humanav_footstep_ihm humanav_runtime humanav_msg_heightmap humanav_msg_conv humanav_msg_robot)
 set_target_properties(humanav_footstep_planner_node PROPERTIES OUTPUT_NAME footstep_planner)

@@ -15,6 +15,7 @@
 #include <humanav/footstep_planner/problem_dump.hpp>
 #include <humanav/footstep_planner/start_pose.hpp>
 #include <humanav/msg/eigen.hpp>
+#include <humanav/msg/footstep.hpp>
 #include <humanav/msg/heightmap.hpp>
 #include <humanav/msg/plan.hpp>
 #include <humanav/robot/map_pose.hpp>
@@ -52,17 +53,6 @@ fsp::PlannerOptions read_options(humanav::runtime::Params& p) {
   o.min_known_share = p.get_in_range("min_known_share", o.min_known_share, 0.0, 1.0,
                                      "a footprint with fewer known cells than this share is judged as unknown (free, level)");
   return o;
-}
-
-humanav_msg_FootstepAction to_msg(fsp::ActionKind k) {
-  switch (k) {
-    case fsp::ActionKind::planar: return humanav_msg_STEP_PLANAR;
-    case fsp::ActionKind::t_step: return humanav_msg_STEP_T;
-    case fsp::ActionKind::over: return humanav_msg_STEP_OVER;
-    case fsp::ActionKind::onto: return humanav_msg_STEP_ONTO;
-    case fsp::ActionKind::down: return humanav_msg_STEP_DOWN;
-  }
-  return humanav_msg_STEP_PLANAR;
 }
 
 struct FootstepNode {
@@ -187,7 +177,7 @@ struct FootstepNode {
     if (!msg::is_valid(m.pose) || !msg::is_valid(m.stance_foot_pose))
       return component.reject(topics::odometry.name, "pose is not finite or its quaternion not unit");
     if (!poses.add_odometry(m.header.stamp_ns, msg::to_pose3(m.pose))) return;   // out of order: the newer one counts
-    feet.add_odometry(m.stance_foot == humanav_msg_FOOT_LEFT ? fsp::Foot::left : fsp::Foot::right, msg::to_pose3(m.stance_foot_pose));
+    feet.add_odometry(msg::to_foot(m.stance_foot), msg::to_pose3(m.stance_foot_pose));
     update_start();
   }
 
@@ -286,10 +276,10 @@ struct FootstepNode {
     auto dst = msg::resize(out->steps, steps.size());
     for (size_t i = 0; i < steps.size(); ++i) {
       const auto& s = steps[i];
-      dst[i].foot = s.foot == fsp::Foot::left ? humanav_msg_FOOT_LEFT : humanav_msg_FOOT_RIGHT;
+      dst[i].foot = msg::to_msg(s.foot);
       dst[i].pose = msg::to_msg(s.pose);
       dst[i].z = s.z;
-      dst[i].action = to_msg(s.kind);
+      dst[i].action = msg::to_msg(s.kind);
       dst[i].action_index = static_cast<uint32_t>(s.action_index);
       dst[i].height = s.height;
     }

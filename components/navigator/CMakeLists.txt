@@ -6,5 +6,5 @@ humanav_library(humanav_navigator SOURCES lib/navigator.cpp lib/pure_pursuit.cpp
   DEPS humanav_geometry humanav_robot humanav_grid)
 
 humanav_executable(humanav_navigator_node SOURCES node.cpp
-  DEPS humanav_navigator humanav_runtime humanav_msg_conv humanav_msg_heightmap humanav_robot)
+  DEPS humanav_navigator humanav_runtime humanav_msg_conv humanav_msg_heightmap humanav_msg_robot humanav_robot)
 set_target_properties(humanav_navigator_node PROPERTIES OUTPUT_NAME navigator)

@@ -9,6 +9,7 @@
 //            control/joint_trajectory (the head's views), nav/status. FootstepExecutor.
 // nav/status goes out on every change and once a second.
 #include <humanav/msg/eigen.hpp>
+#include <humanav/msg/footstep.hpp>
 #include <humanav/msg/heightmap.hpp>
 #include <humanav/msg/plan.hpp>
 #include <humanav/navigator/footstep_executor.hpp>
@@ -240,28 +241,6 @@ nav::FootstepExecutorOptions read_footstep_options(humanav::runtime::Params& p) 
   return o;
 }
 
-humanav_msg_FootstepAction to_msg(nav::StepAction a) {
-  switch (a) {
-    case nav::StepAction::planar: return humanav_msg_STEP_PLANAR;
-    case nav::StepAction::t_step: return humanav_msg_STEP_T;
-    case nav::StepAction::over: return humanav_msg_STEP_OVER;
-    case nav::StepAction::onto: return humanav_msg_STEP_ONTO;
-    case nav::StepAction::down: return humanav_msg_STEP_DOWN;
-  }
-  return humanav_msg_STEP_PLANAR;
-}
-
-std::optional<nav::StepAction> to_action(humanav_msg_FootstepAction a) {
-  switch (a) {
-    case humanav_msg_STEP_PLANAR: return nav::StepAction::planar;
-    case humanav_msg_STEP_T: return nav::StepAction::t_step;
-    case humanav_msg_STEP_OVER: return nav::StepAction::over;
-    case humanav_msg_STEP_ONTO: return nav::StepAction::onto;
-    case humanav_msg_STEP_DOWN: return nav::StepAction::down;
-  }
-  return std::nullopt;
-}
-
 nav::FootstepExecutor::Walk to_walk(humanav_msg_WalkState s) {
   using W = nav::FootstepExecutor::Walk;
   switch (s) {
@@ -280,10 +259,10 @@ std::string read_plan(const humanav_msg_FootstepPlan& m, std::vector<nav::PlanSt
   steps.clear();
   for (uint32_t i = 0; i < m.steps._length; ++i) {
     const auto& f = m.steps._buffer[i];
-    const auto action = to_action(f.action);
+    const auto action = msg::to_step_action(f.action);
     if (!action) return "step " + std::to_string(i) + " has an unknown action";
     nav::PlanStep s;
-    s.foot = f.foot == humanav_msg_FOOT_LEFT ? nav::Foot::left : nav::Foot::right;
+    s.foot = msg::to_foot(f.foot);
     s.pose = msg::to_pose2(f.pose);
     s.z = f.z;
     s.action = *action;
@@ -371,7 +350,7 @@ struct FootstepNavigatorNode {
       return component.reject(topics::odometry.name, "stamp not newer than the previous odometry");
     component.count_in();
     const bool first = !feet.sole_in_odom(humanav::robot::Foot::left) && !feet.sole_in_odom(humanav::robot::Foot::right);
-    feet.add_odometry(m.stance_foot == humanav_msg_FOOT_LEFT ? humanav::robot::Foot::left : humanav::robot::Foot::right,
+    feet.add_odometry(msg::to_foot(m.stance_foot),
                       msg::to_pose3(m.stance_foot_pose));
     if (first) feet.assume_together(nav::FootstepExecutorOptions{}.separation);   // it starts standing (sim, robot driver)
     stamp = m.header.stamp_ns;
@@ -431,9 +410,9 @@ struct FootstepNavigatorNode {
     m->replace = true;
     auto dst = msg::resize(m->steps, c.steps.size());
     for (size_t i = 0; i < c.steps.size(); ++i) {
-      dst[i].swing_foot = c.steps[i].swing == nav::Foot::left ? humanav_msg_FOOT_LEFT : humanav_msg_FOOT_RIGHT;
+      dst[i].swing_foot = msg::to_msg(c.steps[i].swing);
       dst[i].displacement = msg::to_msg(c.steps[i].displacement);
-      dst[i].action = to_msg(c.steps[i].action);
+      dst[i].action = msg::to_msg(c.steps[i].action);
       dst[i].height = c.steps[i].height;
     }
     footsteps_out.write(*m);

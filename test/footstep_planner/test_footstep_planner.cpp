@@ -616,7 +616,7 @@ TEST(Planner, ClimbsTheClutterCourseStepsUpAndDownWithTheBodyAwareHeuristic) {
   for (const auto& step : r.steps()) {
     if (changes_height(step.kind)) {
       EXPECT_TRUE(footprint_support(map, step.pose, step.foot, planner.limits(), 0.0195).flat(o.flatness))
-          << kind_name(step.kind) << " at x " << step.pose.x;
+          << step_action_name(step.kind) << " at x " << step.pose.x;
     }
   }
 }

@@ -1,9 +1,10 @@
 # Navigation scenarios on the simulator (issue 5, thesis chapter 4): humanav_nav_scenario starts
 # deploy/manifests/nav_sim.yaml with a scenario's world, sends goals and grades the run against
-# ground truth. The full scenarios run in ./humanav bench nav; ctest runs a short one (label scenario).
+# ground truth. The full scenarios run in ./humanav bench nav and ./humanav bench clutter; ctest runs
+# a short one and the step over the bar of thesis chapter 5 (label scenario).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 humanav_executable(humanav_nav_scenario SOURCES nav_scenario.cpp
-  DEPS humanav_dds humanav_msg_conv humanav_msg_grid humanav_msg_heightmap humanav_process humanav_grid humanav_robot yaml-cpp CLI11::CLI11
+  DEPS humanav_dds humanav_msg_conv humanav_msg_grid humanav_msg_heightmap humanav_process humanav_grid humanav_msg_robot yaml-cpp CLI11::CLI11
        opencv_imgproc opencv_imgcodecs)
 
 add_test(NAME scenario_nav_short
@@ -21,3 +22,10 @@ add_test(NAME scenario_nav_bad_goal
           $<TARGET_FILE:humanav_nav_scenario> --scenario bad_goal --seed 1 --wall-timeout 100
           --output-dir ${CMAKE_BINARY_DIR}/test-output/scenario_nav)
 set_tests_properties(scenario_nav_bad_goal PROPERTIES LABELS scenario TIMEOUT 130 RUN_SERIAL TRUE)
+# Thesis chapter 5 on the running stack: step over the 6 cm bar (depth_odometry, heightmap,
+# footstep_planner, navigator): the goal beyond it, no collision, no self-collision, no fall.
+add_test(NAME scenario_clutter_bar
+  COMMAND ${CMAKE_COMMAND} -E env HUMANAV_SOURCE_DIR=${CMAKE_SOURCE_DIR} HUMANAV_BIN_DIR=${CMAKE_BINARY_DIR}/bin
+          $<TARGET_FILE:humanav_nav_scenario> --scenario clutter_bar --seed 1 --wall-timeout 400
+          --output-dir ${CMAKE_BINARY_DIR}/test-output/scenario_clutter)
+set_tests_properties(scenario_clutter_bar PROPERTIES LABELS scenario TIMEOUT 450 RUN_SERIAL TRUE)

@@ -17,6 +17,7 @@
 #include <humanav/grid/grid2d.hpp>
 #include <humanav/grid/height_grid.hpp>
 #include <humanav/msg/eigen.hpp>
+#include <humanav/msg/footstep.hpp>
 #include <humanav/msg/grid.hpp>
 #include <humanav/msg/heightmap.hpp>
 #include <humanav/process/subprocess.hpp>
@@ -301,8 +302,7 @@ class Runner {
       std::vector<std::pair<humanav::robot::Foot, humanav::geometry::Pose2>> plan;
       for (uint32_t i = 0; i < s.data->steps._length; ++i) {
         const auto& step = s.data->steps._buffer[i];
-        plan.push_back({step.foot == humanav_msg_FOOT_LEFT ? humanav::robot::Foot::left : humanav::robot::Foot::right,
-                        msg::to_pose2(step.pose)});
+        plan.push_back({msg::to_foot(step.foot), msg::to_pose2(step.pose)});
       }
       log_special_steps(*s.data);
       if (plan.empty()) ++r.footstep_plans_empty;
@@ -336,7 +336,7 @@ class Runner {
       const Eigen::Vector3d w = *odom_anchor_ * Eigen::Vector3d(p.x, p.y, 0);
       const double yaw = p.theta + humanav::geometry::yaw_of(*odom_anchor_);
       std::fprintf(stderr, "[nav_scenario] plan for goal %u, step %u: %s foot, action %d, planned at world (%.3f, %.3f, %.1f deg)\n",
-                   plan.goal_id, i, st.foot == humanav_msg_FOOT_LEFT ? "left" : "right", static_cast<int>(st.action), w.x(), w.y(),
+                   plan.goal_id, i, humanav::robot::foot_name(msg::to_foot(st.foot)), static_cast<int>(st.action), w.x(), w.y(),
                    yaw * 180.0 / M_PI);
     }
   }

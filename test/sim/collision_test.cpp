@@ -184,7 +184,7 @@ TEST(SpecialActions, TheTrailTurnsBackBeforeItPassesTheLeadsHeel) {
     return closest;
   };
   for (FootstepAction action : {FootstepAction::over, FootstepAction::onto}) {
-    EXPECT_GT(closest_approach(action, GaitParams{}.onto.turn_within), standing_gap() - 1e-4) << action_name(action);
+    EXPECT_GT(closest_approach(action, GaitParams{}.onto.turn_within), standing_gap() - 1e-4) << step_action_name(action);
   }
   // (The step-over's trail passes 8 cm up, above the lead's foot box.)
   EXPECT_LT(closest_approach(FootstepAction::onto, 1.0), standing_gap() - 0.003) << "turning all the way";

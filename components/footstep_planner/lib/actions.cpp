@@ -17,17 +17,6 @@ constexpr double kReferenceSteps[12][3] = {{0, .16, 0},      {.08, .09, 0},  {-.
 
 }  // namespace
 
-const char* kind_name(ActionKind kind) {
-  switch (kind) {
-    case ActionKind::planar: return "planar";
-    case ActionKind::t_step: return "T";
-    case ActionKind::over: return "step-over";
-    case ActionKind::onto: return "step-onto";
-    case ActionKind::down: return "step-down";
-  }
-  return "?";
-}
-
 const char* context_name(Context c) {
   switch (c) {
     case Context::together: return "together";
@@ -43,7 +32,7 @@ bool footprints_overlap(const Pose2& outward, const EngineLimits& limits) {
 }
 
 std::optional<std::string> limit_violation(ActionKind kind, const Pose2& d, const EngineLimits& limits) {
-  const std::string action = kind_name(kind);
+  const std::string action = step_action_name(kind);
   if (auto v = robot::step_range_violation(limits.range(kind), d)) return action + " step: " + *v;
   if (footprints_overlap(d, limits)) return action + " step: the footprints would overlap (the controller would clip it)";
   return std::nullopt;

@@ -153,22 +153,11 @@ InverseHeightmap to_ihm(const SweepGrid& grid, const std::vector<float>& z, doub
   return ihm;
 }
 
-sim::FootstepAction engine_action(ActionKind k) {
-  switch (k) {
-    case ActionKind::planar: return sim::FootstepAction::planar;
-    case ActionKind::t_step: return sim::FootstepAction::t_step;
-    case ActionKind::over: return sim::FootstepAction::over;
-    case ActionKind::onto: return sim::FootstepAction::onto;
-    case ActionKind::down: return sim::FootstepAction::down;
-  }
-  return sim::FootstepAction::planar;
-}
-
 sim::RelativeFootstep engine_step(Foot swing, const Pose2& outward, ActionKind kind, double height = 0) {
   sim::RelativeFootstep s;
   s.swing_foot = swing;
   s.displacement = mirrored_for(swing, outward);
-  s.action = engine_action(kind);
+  s.action = kind;
   s.height = height;
   return s;
 }

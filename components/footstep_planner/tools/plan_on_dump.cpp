@@ -65,7 +65,7 @@ int plan(const FootstepPlanner& planner, const TerrainMap& map, const PlanningPr
             << " s, first after " << r.first_solution_s << " s (" << r.first_solution_expansions << " expansions), cost "
             << r.cost << " s, eps " << r.epsilon << "\n";
   for (const auto& s : r.steps())
-    std::cout << "  " << kind_name(s.kind) << " " << foot_name(s.foot) << " (" << s.pose.x << ", " << s.pose.y << ", "
+    std::cout << "  " << step_action_name(s.kind) << " " << foot_name(s.foot) << " (" << s.pose.x << ", " << s.pose.y << ", "
               << s.pose.theta / kDeg << " deg) z " << s.z << "\n";
   return r.ok() ? 0 : 1;
 }

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
               << " first " << r.first_solution_s << " cost " << r.cost << " v_max " << p.heuristic_params().v_max
               << " elev " << p.heuristic_params().elevation_cost << "\n";
     for (auto& s : r.solutions) std::cout << "  eps " << s.epsilon << " cost " << s.cost << " at " << s.time_s << "\n";
-    for (auto& s : r.steps()) std::cout << "  " << kind_name(s.kind) << " " << foot_name(s.foot) << " " << s.pose.x << " " << s.pose.y << " " << s.pose.theta << "\n";
+    for (auto& s : r.steps()) std::cout << "  " << step_action_name(s.kind) << " " << foot_name(s.foot) << " " << s.pose.x << " " << s.pose.y << " " << s.pose.theta << "\n";
   }
   {
     TerrainMap m = TerrainMap::flat(1.4, 1.0, 0.004);

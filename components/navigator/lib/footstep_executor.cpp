@@ -32,17 +32,6 @@ bool is_special(StepAction a) { return a == StepAction::over || a == StepAction:
 
 }  // namespace
 
-const char* step_action_name(StepAction a) {
-  switch (a) {
-    case StepAction::planar: return "planar";
-    case StepAction::t_step: return "T-step";
-    case StepAction::over: return "step-over";
-    case StepAction::onto: return "step-onto";
-    case StepAction::down: return "step-down";
-  }
-  return "?";
-}
-
 Pose2 Feet::centre() const {
   const double heading = std::atan2(std::sin(left.theta) + std::sin(right.theta), std::cos(left.theta) + std::cos(right.theta));
   return {0.5 * (left.x + right.x), 0.5 * (left.y + right.y), heading};

@@ -1,6 +1,7 @@
 #include <humanav/sim/sim_messages.hpp>
 
 #include <humanav/msg/eigen.hpp>
+#include <humanav/msg/footstep.hpp>
 #include <humanav/msg/joints.hpp>
 
 #include <cmath>
@@ -14,19 +15,8 @@ constexpr size_t kMaxTrajectoryPoints = 10000;
 
 bool finite(double v) { return std::isfinite(v); }
 
-robot::Foot to_foot(humanav_msg_Foot f) { return f == humanav_msg_FOOT_LEFT ? robot::Foot::left : robot::Foot::right; }
-humanav_msg_Foot to_msg(robot::Foot f) { return f == robot::Foot::left ? humanav_msg_FOOT_LEFT : humanav_msg_FOOT_RIGHT; }
-
-std::optional<FootstepAction> to_action(humanav_msg_FootstepAction a) {
-  switch (a) {
-    case humanav_msg_STEP_PLANAR: return FootstepAction::planar;
-    case humanav_msg_STEP_T: return FootstepAction::t_step;
-    case humanav_msg_STEP_OVER: return FootstepAction::over;
-    case humanav_msg_STEP_ONTO: return FootstepAction::onto;
-    case humanav_msg_STEP_DOWN: return FootstepAction::down;
-  }
-  return std::nullopt;
-}
+using msg::to_foot;
+using msg::to_msg;
 
 humanav_msg_WalkState to_msg(WalkState s) {
   switch (s) {
@@ -88,7 +78,7 @@ Converted<FootstepCommand> to_footstep_command(const humanav_msg_FootstepCommand
   if (m.steps._length > kMaxSteps) return {c, "more than 1000 footsteps in one command"};
   for (const auto& s : msg::view(m.steps)) {
     if (s.swing_foot != humanav_msg_FOOT_LEFT && s.swing_foot != humanav_msg_FOOT_RIGHT) return {c, "unknown swing foot"};
-    auto action = to_action(s.action);
+    auto action = msg::to_step_action(s.action);
     if (!action) return {c, "unknown footstep action " + std::to_string(static_cast<int>(s.action))};
     if (!finite(s.displacement.x) || !finite(s.displacement.y) || !finite(s.displacement.theta) || !finite(s.height))
       return {c, "a footstep is not finite"};

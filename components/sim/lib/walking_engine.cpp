@@ -216,7 +216,7 @@ std::optional<std::string> WalkingEngine::check_and_clip(PlanContext& context, R
   const GaitState start = step.swing_foot == context.state.stance ? with_stance_switched(context.state) : context.state;
   const GaitPhase phase = plan_step(start, step, false, false, params_.gait);
   if (auto unreachable = check_reachable(context, phase))
-    return std::string(action_name(step.action)) + " step " + *unreachable;
+    return std::string(step_action_name(step.action)) + " step " + *unreachable;
   context.state = state_after(phase, phase.swing_end);
   context.previous = step.action;
   context.next_swing = other_foot(step.swing_foot);
@@ -483,7 +483,7 @@ void WalkingEngine::finish_step() {
   char where[96];
   std::snprintf(where, sizeof where, " foot done at (%.3f, %.3f, %.1f deg)", stance_world_.translation().x(),
                 stance_world_.translation().y(), yaw_of(stance_world_) * 180.0 / M_PI);
-  emit(MotionEvent::Kind::step_done, std::string(action_name(phase.step.action)) + " step of the " + foot_name(swing) + where);
+  emit(MotionEvent::Kind::step_done, std::string(step_action_name(phase.step.action)) + " step of the " + foot_name(swing) + where);
 }
 
 void WalkingEngine::track(const GaitSample& sample) {
@@ -566,7 +566,7 @@ WalkingEngine::Landing WalkingEngine::land(const Pose3& swing_world, const Relat
   }
   const double rise = top - stance_z;
   if (is_level(step.action) && std::abs(rise) > rules.level_tolerance) {
-    landing.failure = which + " landed " + cm(rise) + " from the stance foot's height; a " + action_name(step.action) +
+    landing.failure = which + " landed " + cm(rise) + " from the stance foot's height; a " + step_action_name(step.action) +
                       " step allows +-" + cm(rules.level_tolerance) + " (use step-onto/down)";
     return landing;
   }
@@ -709,17 +709,6 @@ void WalkingEngine::update_status() {
 }
 
 // ============================================================================ names
-
-const char* action_name(FootstepAction a) {
-  switch (a) {
-    case FootstepAction::planar: return "planar";
-    case FootstepAction::t_step: return "T";
-    case FootstepAction::over: return "step-over";
-    case FootstepAction::onto: return "step-onto";
-    case FootstepAction::down: return "step-down";
-  }
-  return "?";
-}
 
 const char* walk_state_name(WalkState s) {
   switch (s) {

@@ -28,7 +28,7 @@ geometry::Pose2 outward(const RelativeFootstep& step) {
 
 std::optional<std::string> step_limit_violation(const RelativeFootstep& step, std::optional<FootstepAction> previous,
                                                 const ControllerLimits& limits) {
-  const std::string action = action_name(step.action);
+  const std::string action = step_action_name(step.action);
   if ((step.action == FootstepAction::over || step.action == FootstepAction::onto ||
        step.action == FootstepAction::down) &&
       !(previous && is_special(*previous)))

@@ -207,7 +207,7 @@ int main(int argc, char** argv) {
     std::printf("passage %.2f m: %s %s first solution %.3f s (%zu expansions), cost %.2f, eps %.2f\n", passage_width,
                 status_name(r.status), r.reason.c_str(), r.first_solution_s, r.first_solution_expansions, r.cost, r.epsilon);
     for (const auto& s : r.steps())
-      if (s.pose.x > 4.3 && s.pose.x < 4.8) std::printf("  %s %s sole (%.3f, %.3f) yaw %.0f deg\n", kind_name(s.kind), foot_name(s.foot), s.pose.x, s.pose.y, s.pose.theta * 180 / M_PI);
+      if (s.pose.x > 4.3 && s.pose.x < 4.8) std::printf("  %s %s sole (%.3f, %.3f) yaw %.0f deg\n", step_action_name(s.kind), foot_name(s.foot), s.pose.x, s.pose.y, s.pose.theta * 180 / M_PI);
     return r.ok() ? 0 : 1;
   }
   base.cpu_time_limit = cpu_time;

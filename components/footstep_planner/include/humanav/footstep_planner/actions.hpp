@@ -17,6 +17,7 @@
 
 #include <humanav/geometry/se3.hpp>
 #include <humanav/robot/odometry.hpp>
+#include <humanav/robot/step_action.hpp>
 #include <humanav/robot/step_limits.hpp>
 
 #include <array>
@@ -32,8 +33,8 @@ using robot::Foot;
 using robot::foot_name;
 using robot::other_foot;
 
-enum class ActionKind : uint8_t { planar, t_step, over, onto, down };
-const char* kind_name(ActionKind kind);
+using ActionKind = robot::StepAction;   // one enum with the engine and the navigator
+using robot::step_action_name;
 inline bool is_macro(ActionKind k) { return k == ActionKind::over || k == ActionKind::onto || k == ActionKind::down; }
 /// Whether the action changes height (eq. 5.4 with a non-zero interval).
 inline bool changes_height(ActionKind k) { return k == ActionKind::onto || k == ActionKind::down; }

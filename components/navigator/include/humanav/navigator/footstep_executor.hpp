@@ -20,6 +20,7 @@
 #include <humanav/navigator/motion_controller.hpp>
 #include <humanav/navigator/navigator.hpp>
 #include <humanav/robot/odometry.hpp>
+#include <humanav/robot/step_action.hpp>
 #include <humanav/robot/step_limits.hpp>
 
 #include <cstdint>
@@ -32,8 +33,8 @@ namespace humanav::navigator {
 
 using robot::Foot;
 
-enum class StepAction { planar, t_step, over, onto, down };
-const char* step_action_name(StepAction a);
+using robot::StepAction;   // one enum with the engine and the planner
+using robot::step_action_name;
 
 /// One footstep of a plan (plan/footsteps): where the swing foot's sole lands.
 struct PlanStep {

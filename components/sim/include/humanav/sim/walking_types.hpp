@@ -4,6 +4,7 @@
 
 #include <humanav/geometry/se3.hpp>
 #include <humanav/robot/odometry.hpp>
+#include <humanav/robot/step_action.hpp>
 
 #include <Eigen/Core>
 
@@ -17,15 +18,9 @@ using robot::Foot;
 using robot::foot_name;
 using robot::other_foot;
 
-/// plan.idl FootstepAction (thesis 5.4).
-enum class FootstepAction {
-  planar,   // one of the walking controller's steps (the 12 reference steps and everything within its limits)
-  t_step,   // swing foot turned by 90 degrees: the preparation of step-over / step-onto / step-down
-  over,     // step over an obstacle up to 6 cm high and 6 cm wide (after a T-step)
-  onto,     // onto an object: height = landing height relative to the stance sole
-  down,     // down from an object: height as for onto
-};
-const char* action_name(FootstepAction a);
+/// plan.idl FootstepAction (thesis 5.4), shared with the planner and the navigator.
+using FootstepAction = robot::StepAction;
+using robot::step_action_name;
 
 /// control.idl RelativeFootstep: where the swing sole lands relative to the stance sole.
 struct RelativeFootstep {
