@@ -200,6 +200,9 @@ struct Track {
   }
 };
 
+/// A footstep of a received plan: the foot and its sole pose (odom frame).
+using PlannedSole = std::pair<humanav::robot::Foot, humanav::geometry::Pose2>;
+
 struct Result {
   std::vector<std::string> goal_outcomes;   // per goal: succeeded / failed: reason / timeout
   uint32_t goals_reached = 0;
@@ -209,7 +212,7 @@ struct Result {
   std::vector<Eigen::Vector2d> truth, estimate, odometry;   // world frame
   // clutter: the final drift of the estimate and of odometry (horizontal m, yaw rad), the plans
   std::optional<double> estimate_drift, estimate_yaw_drift, odometry_drift, odometry_yaw_drift;
-  std::vector<std::vector<std::pair<humanav::robot::Foot, humanav::geometry::Pose2>>> footstep_plans;   // odom frame, as received
+  std::vector<std::vector<PlannedSole>> footstep_plans;   // odom frame, as received
   uint32_t footstep_plans_empty = 0;
   double sim_start_s = 0, sim_end_s = 0, wall_s = 0, path_length = 0, final_distance = NAN;
   std::string last_event;
@@ -299,7 +302,7 @@ class Runner {
       if (msg::to_height_grid(*s.data, g).empty()) heights_ = std::move(g);
     }
     for (auto& s : footsteps_.take()) {
-      std::vector<std::pair<humanav::robot::Foot, humanav::geometry::Pose2>> plan;
+      std::vector<PlannedSole> plan;
       for (uint32_t i = 0; i < s.data->steps._length; ++i) {
         const auto& step = s.data->steps._buffer[i];
         plan.push_back({msg::to_foot(step.foot), msg::to_pose2(step.pose)});
@@ -458,7 +461,7 @@ void write_clutter_plot(const std::string& path, const humanav::grid::HeightGrid
   auto draw = [&](const std::vector<Eigen::Vector2d>& pts, const cv::Scalar& c, int w) {
     for (size_t i = 1; i < pts.size(); ++i) cv::line(img, to_odom(pts[i - 1]), to_odom(pts[i]), c, w, cv::LINE_AA);
   };
-  auto footprint = [&](const std::pair<humanav::robot::Foot, humanav::geometry::Pose2>& step, const cv::Scalar& c, int w) {
+  auto footprint = [&](const PlannedSole& step, const cv::Scalar& c, int w) {
     std::vector<cv::Point> corners;
     for (const Eigen::Vector2d& p : humanav::robot::footprint_corners(humanav::robot::Footprint{}, step.first, step.second, 0.0))
       corners.push_back(px(p.x(), p.y()));

@@ -64,9 +64,11 @@ Vector2d Footprint::centre_at(Foot foot, const geometry::Pose2& sole) const {
 }
 
 bool Footprint::contains(Foot foot, const geometry::Pose2& sole, const Vector2d& point, double grow) const {
-  const Vector2d d = point - centre_at(foot, sole);
+  // the point in the sole frame, relative to the footprint's centre there
   const double cs = std::cos(sole.theta), sn = std::sin(sole.theta);
-  const double along = cs * d.x() + sn * d.y(), across = -sn * d.x() + cs * d.y();
+  const double dx = point.x() - sole.x, dy = point.y() - sole.y;
+  const Vector2d c = centre(foot);
+  const double along = cs * dx + sn * dy - c.x(), across = -sn * dx + cs * dy - c.y();
   return std::abs(along) <= 0.5 * length + grow && std::abs(across) <= 0.5 * width + grow;
 }
 

@@ -139,8 +139,9 @@ struct FootstepPlanner::Move {
 };
 
 // The support under a landing depends on the landing pose and the foot (the foot box lies 6 mm
-// outward of the sole), and the search reaches each landing from many states: computed once per plan. A dense array over
-// the state grid, allocated zeroed by calloc (untouched pages cost nothing); none for huge maps.
+// outward of the sole), and the search reaches each landing from many states: computed once per
+// plan. A dense array over the state grid and both feet, allocated zeroed by calloc (untouched
+// pages cost nothing); none for huge maps.
 struct FootstepPlanner::SupportCache {
   struct Entry {
     float top, bottom;

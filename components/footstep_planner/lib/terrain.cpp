@@ -247,8 +247,8 @@ FootprintSupport footprint_support(const TerrainMap& map, const Pose2& sole, Foo
                                    double grow, const TerrainIndex* index) {
   const double hx = 0.5 * limits.foot.length + grow, hy = 0.5 * limits.foot.width + grow;
   const double c = std::cos(sole.theta), s = std::sin(sole.theta);
-  const Eigen::Vector2d centre = limits.foot.centre_at(foot, sole);
-  const double cx = centre.x(), cy = centre.y();
+  const Eigen::Vector2d in_sole = limits.foot.centre(foot);   // rotated here: the search's hot path
+  const double cx = sole.x + c * in_sole.x() - s * in_sole.y(), cy = sole.y + s * in_sole.x() + c * in_sole.y();
   const double ex = std::abs(c) * hx + std::abs(s) * hy, ey = std::abs(s) * hx + std::abs(c) * hy;
   FootprintSupport out;
   out.top = -std::numeric_limits<double>::infinity();

@@ -542,9 +542,9 @@ WalkingEngine::Landing WalkingEngine::land(const Pose3& swing_world, const Relat
   std::vector<double> heights;
   const int total = rules.samples_x * rules.samples_y;
   const double inset = 0.005;
+  const Eigen::Vector2d centre = foot.centre(step.swing_foot);
   for (int i = 0; i < rules.samples_x; ++i)
     for (int j = 0; j < rules.samples_y; ++j) {
-      const Eigen::Vector2d centre = foot.centre(step.swing_foot);
       const double x = centre.x() - 0.5 * foot.length + inset + (foot.length - 2 * inset) * i / (rules.samples_x - 1);
       const double y = centre.y() - 0.5 * foot.width + inset + (foot.width - 2 * inset) * j / (rules.samples_y - 1);
       const Eigen::Vector3d p = sole * Eigen::Vector3d(x, y, 0);
