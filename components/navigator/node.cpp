@@ -216,6 +216,8 @@ nav::FootstepExecutorOptions read_footstep_options(humanav::runtime::Params& p) 
   constexpr double deg = M_PI / 180;
   nav::FootstepExecutorOptions o;
   o.steps_per_stop = p.get_in_range("footsteps.steps_per_stop", o.steps_per_stop, 1, 20, "footsteps between two stops with views (thesis 5.5: 2)");
+  o.max_turn_per_stop = deg * p.get_in_range("footsteps.max_turn_per_stop_deg", o.max_turn_per_stop / deg, 1.0, 180.0,
+                                             "a chunk ends before a step that turns the body more than this since the last stop");
   o.view_yaw = deg * p.get_in_range("footsteps.view_yaw_deg", o.view_yaw / deg, 1.0, 80.0, "head yaw of the two views, +- (thesis 5.5: 17)");
   o.head_pitch = deg * p.get_in_range("footsteps.head_pitch_deg", o.head_pitch / deg, -38.0, 29.0,
                                       "HeadPitch of the views (the RGB-D mount adds 30: thesis 5.5 50 down)");

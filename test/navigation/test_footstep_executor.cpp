@@ -167,6 +167,37 @@ TEST(FootstepExecutor, ExecutesTwoStepsPerStopAndReachesTheGoal) {
   EXPECT_EQ(h.heads.size(), 3u * 4 + 1);   // the last: head back ahead at the goal
 }
 
+TEST(FootstepExecutor, TurningInPlaceStopsBeforeAStepThatWouldTurnTheBodyBeyondTheLimit) {
+  // A 86 deg turn in place: each step turns its landing 0.5 rad past the other foot (nao.md
+  // steps 5/6). Two such steps per stop would turn the views 57 deg between stops.
+  std::vector<nav::PlanStep> plan;
+  Foot f = Foot::left;
+  const double turn = 0.5;
+  for (int i = 1; i <= 4; ++i, f = humanav::robot::other_foot(f)) {
+    const double yaw = std::min(i, 3) * turn, side = f == Foot::left ? 0.0475 : -0.0475;
+    plan.push_back({f, {-side * std::sin(yaw), side * std::cos(yaw), yaw}, 0, nav::StepAction::planar, 0});
+  }
+  Harness h;
+  h.handle(h.executor.on_goal({1, {0, 0, 3 * turn}, 0.05, 0.1}));
+  h.run(6.0);
+  h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+  h.run(30.0);
+  EXPECT_EQ(h.executor.status().state, nav::NavState::succeeded) << h.executor.status().reason;
+  // The body (the soles' mean heading) turns 14, 29, 29 and 14 deg: one step per stop.
+  ASSERT_EQ(h.commands.size(), 4u);
+  for (const auto& c : h.commands) EXPECT_EQ(c.steps.size(), 1u);
+  EXPECT_NEAR(h.robot.feet.centre().theta, 3 * turn, 1e-9);
+
+  nav::FootstepExecutorOptions wide;
+  wide.max_turn_per_stop = 70 * M_PI / 180;
+  Harness g(wide);
+  g.handle(g.executor.on_goal({1, {0, 0, 3 * turn}, 0.05, 0.1}));
+  g.run(6.0);
+  g.handle(g.executor.on_plan(g.requests.at(0).id, plan));
+  g.run(30.0);
+  EXPECT_EQ(g.commands.size(), 2u) << "a wider limit: two steps per stop (the body turns 43 deg each)";
+}
+
 TEST(FootstepExecutor, AimsEachChunkFromTheMeasuredStanceSole) {
   Harness h;
   h.robot.slip = {-0.004, 0.0, 0.0};   // every landing 4 mm short (the simulated floor slips)

@@ -39,6 +39,7 @@ Pose2 Feet::centre() const {
 
 std::string validate(const FootstepExecutorOptions& o) {
   if (o.steps_per_stop < 1) return "steps_per_stop must be >= 1";
+  if (!(o.max_turn_per_stop > 0)) return "max_turn_per_stop must be positive";
   if (!(o.view_yaw > 0 && o.view_yaw < M_PI / 2)) return "view_yaw must be in (0, 90) deg";
   if (!(o.max_look_yaw >= 0 && o.max_look_yaw + o.view_yaw < 2.0)) return "max_look_yaw + view_yaw must stay within the head's yaw range (2.0 rad)";
   for (double t : {o.settle_s, o.turn_s, o.hold_s, o.sweep_s, o.return_s, o.update_timeout_s, o.plan_timeout_s, o.plan_retry_s, o.walk_timeout_s})
@@ -322,17 +323,26 @@ ExecutorOutput FootstepExecutor::square_up(ExecutorOutput out) {
 }
 
 ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out) {
-  // A chunk: up to steps_per_stop planar steps, a T-step alone, or one special action (lead +
-  // trail). A special action always starts a chunk, i.e. follows a stop with views: its lead is
-  // aimed from the stance sole as depth_odometry has just measured it against the map, because
-  // the bar or step leaves about a centimetre either side and a T-step lands a centimetre and a
-  // few degrees off its plan (slip, which FK odometry cannot see).
+  // A chunk: up to steps_per_stop planar steps (fewer while turning: max_turn_per_stop), a
+  // T-step alone, or one special action (lead + trail). A special action always starts a chunk,
+  // i.e. follows a stop with views: its lead is aimed from the stance sole as depth_odometry has
+  // just measured it against the map, because the bar or step leaves about a centimetre either
+  // side and a T-step lands a centimetre and a few degrees off its plan (slip, which FK odometry
+  // cannot see).
   size_t end = next_ + 1;
   if (is_special(plan_[next_].action)) {
     while (end < plan_.size() && end - next_ < kStepsPerSpecialAction && is_special(plan_[end].action)) ++end;
   } else if (plan_[next_].action == StepAction::planar) {
+    // The views turn with the body: its heading, the soles' mean, after step i against now.
+    const double heading = feet_->centre().theta;
+    const auto turn_after = [&](size_t i) {
+      Feet after = *feet_;
+      (plan_[i].foot == Foot::left ? after.left : after.right) = plan_[i].pose;
+      (plan_[i - 1].foot == Foot::left ? after.left : after.right) = plan_[i - 1].pose;
+      return std::abs(geometry::normalize_angle(after.centre().theta - heading));
+    };
     while (end < plan_.size() && end - next_ < static_cast<size_t>(options_.steps_per_stop) &&
-           plan_[end].action == StepAction::planar)
+           plan_[end].action == StepAction::planar && turn_after(end) <= options_.max_turn_per_stop)
       ++end;
   }
   FootstepCommandOut cmd;

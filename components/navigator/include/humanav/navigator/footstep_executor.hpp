@@ -56,6 +56,11 @@ struct Feet {
 
 struct FootstepExecutorOptions {
   int steps_per_stop = 2;                        // thesis 5.5: views every second step
+  // Turning in place, two steps turn the body up to 58 deg (nao.md: 0.5 rad a step), and a stop's
+  // views then share too little with the previous stop's for depth_odometry to align them (each
+  // refused stop keeps the turn's slip). A chunk ends before a step after which the body (the
+  // soles' mean heading) would have turned more than this since the stop; its first step always goes.
+  double max_turn_per_stop = 20.0 * M_PI / 180;
   double view_yaw = 17.0 * M_PI / 180;           // thesis 5.5: +-17 deg
   double head_pitch = 20.0 * M_PI / 180;         // + the RGB-D mount's 30 deg = 50 deg down
   double max_look_yaw = 40.0 * M_PI / 180;       // the views' centre turns at most this far toward unknown cells
