@@ -216,18 +216,25 @@ struct FootstepNode {
       terrain = fsp::TerrainMap::from(humanav::grid::covering(*terrain, x0, y0, x1, y1));
     Pose2 start = *pose;
     plan_feet.reset();
-    if (const auto refused = planner->standing_problem(*terrain, start)) {
-      if (stance_z) {
-        component.log().info("goal {}: the map refuses the stance ({}); the ground under the feet is taken where they stand",
-                             goal_id, *refused);
-        plan_feet = StandingFeet{start, *stance_z};
-      } else if (const auto shifted = fsp::nearest_standable_centre(*planner, *terrain, start, max_start_shift)) {
+    auto refused = planner->standing_problem(*terrain, start);
+    if (refused && stance_z) {
+      component.log().info("goal {}: the map refuses the stance ({}); the ground under the feet is taken where they stand",
+                           goal_id, *refused);
+      plan_feet = StandingFeet{start, *stance_z};
+    }
+    const fsp::TerrainMap& map = planning_map(*terrain);
+    // The ground under the feet does not clear the body: standing within the IHMs' safety cells
+    // of a wall (a passage) the standing body collides with the map although the robot stands
+    // there. The nearest stance the map accepts is then the start (the executor aims the first
+    // step from the measured sole).
+    if (refused && plan_feet) refused = planner->standing_problem(map, start);
+    if (refused) {
+      if (const auto shifted = fsp::nearest_standable_centre(*planner, map, start, max_start_shift)) {
         component.log().info("goal {}: the map refuses the stance ({}); planning from {:.1f} cm beside it", goal_id,
                              *refused, 100 * shifted->distance);
         start = shifted->centre;
       }
     }
-    const fsp::TerrainMap& map = planning_map(*terrain);
     plan = planner->plan(map, start, *goal);
     if (!plan->ok()) {
       const std::string why = std::string(fsp::status_name(plan->status)) + ": " + plan->reason;

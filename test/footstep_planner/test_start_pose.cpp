@@ -75,3 +75,28 @@ TEST(StartPose, TheGroundUnderTheFeetIsWhereTheFeetStand) {
   EXPECT_NEAR(r.transitions.front().from.z, 0.0, 1e-9);
   EXPECT_NEAR(FootstepPlanner::centre_of(r.transitions.front().from).x, stance.x, 1e-9);
 }
+
+TEST(StartPose, ABodyWithinTheSafetyCellsOfAWallStartsBesideIt) {
+  // Sideways in a passage the robot stands a few millimetres closer to an arm-height wall than
+  // the standing IHM's safety cells allow. The ground under the feet does not clear the body;
+  // the plan starts from the nearest stance that map accepts, away from the wall.
+  const FootstepPlanner planner(ActionSet::nao(), ihms());
+  const Pose2 stance{0.5, 0.5, 0.0};
+  TerrainMap map = TerrainMap::flat(1.0, 1.0, 0.004);
+  // The wall's face (left of the robot) moves in until the standing body touches it.
+  for (double face = 0.9; face > 0.55; face -= 0.004) {
+    map = TerrainMap::flat(1.0, 1.0, 0.004);
+    map.fill_box(0.0, face, 1.0, 1.0, 0.40);
+    if (planner.standing_problem(map, stance)) break;
+  }
+  const auto refused = planner.standing_problem(map, stance);
+  ASSERT_TRUE(refused) << "the test needs a wall the standing body touches";
+  EXPECT_NE(refused->find("body collides"), std::string::npos) << *refused;
+  const TerrainMap fixed = with_ground_under_feet(planner, map, stance, 0.0);
+  ASSERT_TRUE(planner.standing_problem(fixed, stance)) << "the feet's ground leaves the body's collision";
+  const auto s = nearest_standable_centre(planner, fixed, stance, 0.03);
+  ASSERT_TRUE(s);
+  EXPECT_GT(s->distance, 0.0);
+  EXPECT_LT(s->centre.y, stance.y) << "away from the wall";
+  EXPECT_FALSE(planner.standing_problem(fixed, s->centre));
+}

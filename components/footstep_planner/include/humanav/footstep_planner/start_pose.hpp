@@ -3,8 +3,10 @@
 // a start the footprint checks reject (a sole over a bar's edge, 5.3.2) means that the heightmap
 // and the pose estimate disagree by their errors (a few cm after GICP drift correction, 5.1).
 // With the soles' measured height the map under the feet is set to where they stand
-// (with_ground_under_feet); without it, planning from the nearest stance the map accepts is the
-// best guess (the executor aims the first step from the measured sole anyway).
+// (with_ground_under_feet); without it, or when the standing body still collides with that map
+// (standing within the inverse heightmap's safety cells of a passage's wall), planning from the
+// nearest stance the map accepts is the best guess (the executor aims the first step from the
+// measured sole anyway).
 
 #include <humanav/footstep_planner/planner.hpp>
 
