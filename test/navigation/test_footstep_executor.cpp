@@ -76,6 +76,11 @@ class Harness {
     for (int i = 0; i < static_cast<int>(seconds * 100); ++i) {
       now += 10 * kMs;
       handle(executor.tick(now));
+      while (pending_walk && reject && reject(*pending_walk)) {
+        const uint32_t id = pending_walk->id;
+        pending_walk.reset();
+        handle(executor.on_walk_status(id, nav::FootstepExecutor::Walk::rejected, 0, "step 1: not reachable by the legs"));
+      }
       if (pending_walk) {
         robot.execute(*pending_walk);
         executor.on_feet(robot.feet);
@@ -115,6 +120,7 @@ class Harness {
   std::shared_ptr<const humanav::grid::HeightGrid> map;
   int views = 0;
   bool measure = true;
+  std::function<bool(const nav::FootstepCommandOut&)> reject;   // true: the controller rejects the command
 };
 
 /// From feet side by side at the origin: a T-step of the left foot, then the step-over (right lead,
@@ -295,6 +301,41 @@ TEST(FootstepExecutor, FromATStanceFarOffItsPlanTheStepOverFollowsThePlanRelativ
   for (const auto& n : h.notes) said |= n.find("planned relative step") != std::string::npos;
   EXPECT_TRUE(said);
 
+}
+
+TEST(FootstepExecutor, ARejectedReAimedStepOverGoesAsPlannedRelativeToTheT) {
+  Harness h;
+  h.handle(h.executor.on_goal(goal_at(0.5)));
+  h.run(6.0);
+  const std::vector<nav::PlanStep> plan = step_over_plan();
+  h.robot.slip = {0.004, 0.008, 0.04};   // the T-step lands 9 mm and 2.3 deg off its plan
+  int rejected = 0;
+  // The controller rejects the first step-over it gets: the re-aimed one.
+  h.reject = [&](const nav::FootstepCommandOut& c) {
+    return c.steps.front().action == nav::StepAction::over && rejected++ == 0;
+  };
+  h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+  h.run(0.01);
+  h.robot.slip = {0, 0, 0};
+  h.run(8.0);
+  ASSERT_EQ(rejected, 2) << "the re-aimed step-over (rejected), then the one as planned (accepted)";
+  ASSERT_EQ(h.commands.size(), 3u) << "the T-step, the re-aimed step-over, the step-over as planned";
+  const Pose2 planned = humanav::geometry::relative(plan[0].pose, plan[1].pose);
+  EXPECT_GT(std::abs(h.commands[1].steps[0].displacement.x - planned.x), 1e-3) << "first re-aimed";
+  EXPECT_NEAR(h.commands[2].steps[0].displacement.x, planned.x, 1e-9);
+  EXPECT_NEAR(h.commands[2].steps[0].displacement.y, planned.y, 1e-9);
+  EXPECT_EQ(h.commands[2].steps.size(), 2u);
+  EXPECT_NE(h.executor.status().state, nav::NavState::failed) << h.executor.status().reason;
+
+  // A step-over rejected again as planned fails the goal with the controller's reason.
+  Harness g;
+  g.handle(g.executor.on_goal(goal_at(0.5)));
+  g.run(6.0);
+  g.reject = [](const nav::FootstepCommandOut& c) { return c.steps.front().action == nav::StepAction::over; };
+  g.handle(g.executor.on_plan(g.requests.at(0).id, plan));
+  g.run(8.0);
+  EXPECT_EQ(g.executor.status().state, nav::NavState::failed);
+  EXPECT_NE(g.executor.status().reason.find("not reachable"), std::string::npos) << g.executor.status().reason;
 }
 
 TEST(FootstepExecutor, AnInvalidationInTheTPostureIsActedOnAfterTheSpecialAction) {

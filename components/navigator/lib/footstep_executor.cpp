@@ -322,7 +322,7 @@ ExecutorOutput FootstepExecutor::square_up(ExecutorOutput out) {
   return set_state(NavState::replanning, "squaring up before planning", std::move(out));
 }
 
-ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out) {
+ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out, bool as_planned) {
   // A chunk: up to steps_per_stop planar steps (fewer while turning: max_turn_per_stop), a
   // T-step alone, or one special action (lead + trail). A special action always starts a chunk,
   // i.e. follows a stop with views: its lead is aimed from the stance sole as depth_odometry has
@@ -346,13 +346,14 @@ ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out) {
       ++end;
   }
   FootstepCommandOut cmd;
+  bool reaimed = is_special(plan_[next_].action) && !as_planned;
   for (size_t i = next_; i < end; ++i) {
     const PlanStep& s = plan_[i];
     // The first step is aimed from the measured stance sole at the planned landing (slip does
     // not accumulate); the others follow the plan's relative geometry.
-    const Pose2 from = i == next_ ? feet_->sole(robot::other_foot(s.foot)) : plan_[i - 1].pose;
+    const Pose2 from = i == next_ && !as_planned ? feet_->sole(robot::other_foot(s.foot)) : plan_[i - 1].pose;
     FootstepOut f{s.foot, geometry::relative(from, s.pose), s.action, s.height};
-    if (i == next_) {
+    if (i == next_ && !as_planned) {
       const robot::StepRange& range = s.action == StepAction::planar ? options_.limits.planar
                                       : s.action == StepAction::t_step ? options_.limits.t_step
                                       : s.action == StepAction::over   ? options_.limits.over
@@ -369,6 +370,7 @@ ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out) {
           // The measured T stance is too far off to re-aim from (more likely a jump of the
           // measurement than of the foot): the special action as planned relative to the T.
           f.displacement = geometry::relative(plan_[next_ - 1].pose, s.pose);
+          reaimed = false;
           out.notes.push_back("the measured T stance is off its plan beyond the " + std::string(step_action_name(s.action)) +
                               "'s limits (" + *bad + "): the planned relative step instead");
         } else if (!small && (s.action != StepAction::planar || next_ == 0)) {
@@ -387,6 +389,8 @@ ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out) {
   unusable_plans_ = 0;
   chunk_id_ = cmd.id = ++command_id_;
   chunk_steps_ = cmd.steps.size();
+  chunk_begin_ = next_;
+  chunk_reaimed_ = reaimed;
   next_ = end;
   out.footsteps = std::move(cmd);
   phase_ = Phase::walking;
@@ -431,6 +435,17 @@ ExecutorOutput FootstepExecutor::on_walk_status(uint32_t command_id, Walk state,
   if (!active()) return {};
   if (state == Walk::fallen) return fail("the robot fell");
   if (phase_ != Phase::walking || command_id != chunk_id_) return {};
+  if (state == Walk::rejected && chunk_reaimed_ && chunk_begin_ > 0) {
+    // The re-aimed lead left the legs' reach at some instant of the motion although its landing
+    // is within the step limits (the controller checks the whole swing over the obstacle). The
+    // step as planned relative to the T is the action the planner's inverse heightmaps animated
+    // with the same controller: it goes instead, once.
+    next_ = chunk_begin_;
+    ExecutorOutput out;
+    out.notes.push_back("the walking controller rejected the re-aimed " + std::string(step_action_name(plan_[next_].action)) +
+                        " (" + reason + "): the planned relative step instead");
+    return send_chunk(std::move(out), true);
+  }
   if (state == Walk::rejected) return fail("footsteps rejected by the walking controller: " + reason);
   if (state != Walk::done || steps_done < chunk_steps_) return {};
   return start_looking(ExecutorOutput{});

@@ -168,7 +168,9 @@ class FootstepExecutor {
   ExecutorOutput start_looking(ExecutorOutput out);
   ExecutorOutput decide(ExecutorOutput out);
   ExecutorOutput request_plan(ExecutorOutput out);
-  ExecutorOutput send_chunk(ExecutorOutput out);
+  /// as_planned: a special action's lead as planned relative to the T stance, not re-aimed
+  /// from the measured one (after the controller rejected the re-aimed lead).
+  ExecutorOutput send_chunk(ExecutorOutput out, bool as_planned = false);
   ExecutorOutput square_up(ExecutorOutput out);
   ExecutorOutput fail(const std::string& why, ExecutorOutput out = {});
   std::optional<std::string> why_replan() const;
@@ -201,6 +203,8 @@ class FootstepExecutor {
   std::string invalidated_;            // why the current plan must be replaced (empty: it is fine)
   uint32_t request_id_ = 0, pending_request_ = 0, command_id_ = 0, chunk_id_ = 0;
   size_t chunk_steps_ = 0;
+  size_t chunk_begin_ = 0;             // the plan step the running chunk starts with
+  bool chunk_reaimed_ = false;         // the running chunk is a special action re-aimed from the measured stance
   int plan_failures_ = 0;
   int unusable_plans_ = 0;   // consecutive fresh plans whose first step the feet cannot make
   bool squaring_ = false;
