@@ -44,6 +44,9 @@ hm::HeightmapOptions read_options(humanav::runtime::Params& p) {
   o.estimate_wait_s = p.get_in_range("estimate_wait_s", o.estimate_wait_s, 0.0, 60.0,
                                      "sim s a combined cloud waits for its depth_odometry/pose");
   o.use_estimates = p.get("use_estimates", o.use_estimates, "place clouds with depth_odometry/pose (false: odometry alone)");
+  o.floor_max_range = p.get_in_range("floor_max_range", o.floor_max_range, 0.0, 10.0,
+                                     "m: floor (within floor_band of the stance sole) farther than this is not mapped (0: off)");
+  o.floor_band = p.get_in_range("floor_band", o.floor_band, 0.0, 0.5, "m about the stance sole's height that counts as floor");
   if (auto why = hm::validate(o); !why.empty()) throw humanav::runtime::ParamError("heightmap", why);
   return o;
 }
@@ -91,8 +94,10 @@ struct HeightmapNode {
     for (const auto& u : builder.process()) {
       if (!u.note.empty()) component.log().warn("cloud at {:.3f} s: {}", 1e-9 * u.stamp_ns, u.note);
       const auto& i = u.insert;
-      component.log().info("integrated {} of {} points into {} cells ({} new, {} outside the limit, {} cleared by free space) in {:.1f} ms",
-                           i.used, i.points, i.cells_updated, i.cells_new, i.outside_limit, i.cells_cleared, 1e3 * i.seconds);
+      component.log().info("integrated {} of {} points into {} cells ({} new, {} outside the limit, {} cleared by free space, "
+                           "{} far floor points left out) in {:.1f} ms",
+                           i.used, i.points, i.cells_updated, i.cells_new, i.outside_limit, i.cells_cleared, u.far_floor_points,
+                           1e3 * i.seconds);
       publish(u.stamp_ns);
     }
   }

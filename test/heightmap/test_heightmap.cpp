@@ -307,3 +307,25 @@ TEST(HeightGridDump, RoundTripsHeightsAndRefusesATruncatedFile) {
   EXPECT_FALSE(humanav::grid::read_height_dump(path, &why));
   EXPECT_NE(why.find("not a heightmap dump"), std::string::npos) << why;
 }
+
+TEST(HeightmapFarFloor, FloorBeyondTheRangeIsLeftOutObstaclesAndNearFloorStay) {
+  // A raised view's points from a torso at (1, 0) over a sole at z 0.01: near floor, far floor,
+  // a far box top, and far floor of the second (newer) view.
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<float> ranges;
+  auto add = [&](float x, float y, float z) { cloud.push_back({x, y, z}), ranges.push_back(static_cast<float>(x)); };
+  add(1.5f, 0.0f, 0.012f);    // 0.5 m: kept
+  add(2.6f, 0.3f, -0.015f);   // 1.63 m, 2.5 cm under the sole: far floor, left out
+  add(2.6f, 0.0f, 0.40f);     // 1.6 m, a box top: kept
+  add(1.0f, 1.4f, 0.03f);     // newer view from here on (split 3): 1.4 m, far floor, left out
+  add(1.0f, 1.2f, 0.0f);      // 1.2 m: kept
+  hm::HeightmapOptions o;     // floor_max_range 1.3 m, floor_band 4 cm
+  const auto k = hm::without_far_floor(cloud, ranges, 3, {1.0, 0.0}, 0.01, o);
+  ASSERT_EQ(k.points.size(), 3u);
+  EXPECT_EQ(k.far_floor, 2u);
+  EXPECT_EQ(k.split, 2u) << "two of the older view's three points are kept";
+  EXPECT_FLOAT_EQ(k.points[1].z, 0.40f);
+  EXPECT_FLOAT_EQ(k.ranges[2], 1.0f);
+  o.floor_max_range = 0;   // off: everything goes in
+  EXPECT_EQ(hm::without_far_floor(cloud, ranges, 3, {1.0, 0.0}, 0.01, o).points.size(), cloud.size());
+}

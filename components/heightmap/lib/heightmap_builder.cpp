@@ -2,13 +2,36 @@
 
 #include <pcl/common/transforms.h>
 
+#include <cmath>
+
 namespace humanav::heightmap {
 
 std::string validate(const HeightmapOptions& o) {
   if (auto why = validate(o.filter); !why.empty()) return why;
   if (auto why = depth_odometry::validate(o.views); !why.empty()) return why;
   if (!(o.estimate_wait_s >= 0) || o.estimate_wait_s > 60) return "estimate_wait_s must be in [0, 60] s";
+  if (!(o.floor_max_range >= 0) || !(o.floor_band >= 0)) return "floor_max_range and floor_band must be >= 0";
   return "";
+}
+
+KeptPoints without_far_floor(const pcl::PointCloud<pcl::PointXYZ>& cloud, const std::vector<float>& ranges, size_t split,
+                             const Eigen::Vector2d& torso, double sole_z, const HeightmapOptions& o) {
+  KeptPoints k;
+  k.points.reserve(cloud.size());
+  k.ranges.reserve(ranges.size());
+  const double r2 = o.floor_max_range * o.floor_max_range;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const auto& p = cloud[i];
+    const bool far = o.floor_max_range > 0 && (Eigen::Vector2d(p.x, p.y) - torso).squaredNorm() > r2;
+    if (far && std::abs(p.z - sole_z) <= o.floor_band) {
+      ++k.far_floor;
+      continue;
+    }
+    if (i < split) ++k.split;
+    k.points.push_back(p);
+    k.ranges.push_back(ranges[i]);
+  }
+  return k;
 }
 
 HeightmapBuilder::HeightmapBuilder(const robot::RobotModel& nominal, const HeightmapOptions& options)
@@ -47,9 +70,12 @@ MapUpdate HeightmapBuilder::insert(const depth_odometry::CombinedCloud& cloud, c
   const Eigen::Vector3d torso = (correction * cloud.torso_in_odom).translation();
   if (last_torso_) walked_ += (torso - *last_torso_).head<2>().norm();
   last_torso_ = torso;
+  const double sole_z = (correction * cloud.stance_sole_in_odom).translation().z();
+  const KeptPoints kept = without_far_floor(placed, cloud.ranges, cloud.newer_first, torso.head<2>(), sole_z, options_);
+  u.far_floor_points = kept.far_floor;
   const Viewpoints from{{(correction * cloud.cameras_in_odom[0]).cast<float>(), (correction * cloud.cameras_in_odom[1]).cast<float>()},
-                        cloud.newer_first};
-  u.insert = filter_.insert(placed, cloud.ranges, walked_, &from);
+                        kept.split};
+  u.insert = filter_.insert(kept.points, kept.ranges, walked_, &from);
   return u;
 }
 

@@ -24,13 +24,34 @@ struct HeightmapOptions {
   depth_odometry::ViewOptions views;
   double estimate_wait_s = 3.0;   // sim seconds a combined cloud waits for its depth_odometry pose
   bool use_estimates = true;      // false: odometry alone places the clouds (no depth_odometry running)
+  // Far floor: each view's torso tilt is the IMU's at its own instant (~0.3 deg noise), so the two
+  // views of a stop are tilted apart and levelling can remove only their common tilt. The floor
+  // of the raised views 1.3-2 m away lay 0.5-2 cm above the robot's (clutter_course seed 1,
+  // 24 Dec), and a 3 cm step in the mapped floor beyond the passage blocked its plans. Points
+  // farther than floor_max_range (horizontally, from the torso) and within floor_band of the
+  // stance sole's height are not integrated: that floor is mapped once the low views (which reach
+  // ~1.3 m) see it. Obstacles that stand out of the band are mapped at any range. 0: off.
+  double floor_max_range = 1.3;   // m
+  double floor_band = 0.04;       // m about the stance sole's height
 };
+
+/// `cloud` (map frame) without the far floor (HeightmapOptions::floor_max_range): its points and
+/// ranges, and `split` (the index of the newer view's first point) counted over the kept points.
+struct KeptPoints {
+  pcl::PointCloud<pcl::PointXYZ> points;
+  std::vector<float> ranges;
+  size_t split = 0;
+  size_t far_floor = 0;           // points left out
+};
+KeptPoints without_far_floor(const pcl::PointCloud<pcl::PointXYZ>& cloud, const std::vector<float>& ranges, size_t split,
+                             const Eigen::Vector2d& torso, double sole_z, const HeightmapOptions& options);
 
 std::string validate(const HeightmapOptions& options);
 
 struct MapUpdate {
   int64_t stamp_ns = 0;           // the combined cloud's reference stamp
   InsertStats insert;
+  size_t far_floor_points = 0;    // left out (HeightmapOptions::floor_max_range)
   bool corrected = false;         // placed with the depth_odometry estimate of its own stamp
   std::string note;               // why not (waited too long, estimates disabled)
 };
