@@ -71,6 +71,14 @@ class Harness {
     executor.on_heightmap(0, map);
   }
 
+  /// A goal, the views before planning (6 s), then `plan` as the answer to its first request
+  /// (its first chunk is sent, and executed by the next run).
+  void plan_goal(const nav::GoalSpec& goal, const std::vector<nav::PlanStep>& plan) {
+    handle(executor.on_goal(goal));
+    run(6.0);
+    handle(executor.on_plan(requests.at(0).id, plan));
+  }
+
   /// Runs the clock for `seconds` in 10 ms ticks; answers walks, measurements and heightmaps.
   void run(double seconds) {
     for (int i = 0; i < static_cast<int>(seconds * 100); ++i) {
@@ -183,10 +191,9 @@ TEST(FootstepExecutor, TurningInPlaceStopsBeforeAStepThatWouldTurnTheBodyBeyondT
     const double yaw = std::min(i, 3) * turn, side = f == Foot::left ? 0.0475 : -0.0475;
     plan.push_back({f, {-side * std::sin(yaw), side * std::cos(yaw), yaw}, 0, nav::StepAction::planar, 0});
   }
+  const nav::GoalSpec goal{1, {0, 0, 3 * turn}, 0.05, 0.1};
   Harness h;
-  h.handle(h.executor.on_goal({1, {0, 0, 3 * turn}, 0.05, 0.1}));
-  h.run(6.0);
-  h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+  h.plan_goal(goal, plan);
   h.run(30.0);
   EXPECT_EQ(h.executor.status().state, nav::NavState::succeeded) << h.executor.status().reason;
   // The body (the soles' mean heading) turns 14, 29, 29 and 14 deg: one step per stop.
@@ -197,9 +204,7 @@ TEST(FootstepExecutor, TurningInPlaceStopsBeforeAStepThatWouldTurnTheBodyBeyondT
   nav::FootstepExecutorOptions wide;
   wide.max_turn_per_stop = 70 * M_PI / 180;
   Harness g(wide);
-  g.handle(g.executor.on_goal({1, {0, 0, 3 * turn}, 0.05, 0.1}));
-  g.run(6.0);
-  g.handle(g.executor.on_plan(g.requests.at(0).id, plan));
+  g.plan_goal(goal, plan);
   g.run(30.0);
   EXPECT_EQ(g.commands.size(), 2u) << "a wider limit: two steps per stop (the body turns 43 deg each)";
 }
@@ -255,11 +260,8 @@ TEST(FootstepExecutor, ReplansWhenTheStanceSoleIsTooFarFromThePlan) {
 
 TEST(FootstepExecutor, StopsAfterATStepAndAimsTheStepOverFromTheMeasuredTStance) {
   Harness h;
-  h.handle(h.executor.on_goal(goal_at(0.5)));
-  h.run(6.0);
-  const std::vector<nav::PlanStep> plan = step_over_plan();
   h.robot.slip = {0.004, 0.008, 0.04};   // the T-step lands 9 mm and 2.3 deg off its plan
-  h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+  h.plan_goal(goal_at(0.5), step_over_plan());
   h.run(0.01);                            // the robot executes the T-step
   ASSERT_EQ(h.commands.size(), 1u);
   ASSERT_EQ(h.commands[0].steps.size(), 1u);   // the T-step alone, then a stop with views
@@ -282,11 +284,9 @@ TEST(FootstepExecutor, StopsAfterATStepAndAimsTheStepOverFromTheMeasuredTStance)
 
 TEST(FootstepExecutor, FromATStanceFarOffItsPlanTheStepOverFollowsThePlanRelativeToTheT) {
   Harness h;
-  h.handle(h.executor.on_goal(goal_at(0.5)));
-  h.run(6.0);
   const std::vector<nav::PlanStep> plan = step_over_plan();
   h.robot.slip = {-0.03, 0.0, 0.0};   // the T stance measured 3 cm short: the lead would need 25 cm
-  h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+  h.plan_goal(goal_at(0.5), plan);
   h.run(0.01);                         // the robot executes the T-step
   h.robot.slip = {0, 0, 0};
   h.run(6.0);
@@ -300,13 +300,10 @@ TEST(FootstepExecutor, FromATStanceFarOffItsPlanTheStepOverFollowsThePlanRelativ
   bool said = false;
   for (const auto& n : h.notes) said |= n.find("planned relative step") != std::string::npos;
   EXPECT_TRUE(said);
-
 }
 
 TEST(FootstepExecutor, ARejectedReAimedStepOverGoesAsPlannedRelativeToTheT) {
   Harness h;
-  h.handle(h.executor.on_goal(goal_at(0.5)));
-  h.run(6.0);
   const std::vector<nav::PlanStep> plan = step_over_plan();
   h.robot.slip = {0.004, 0.008, 0.04};   // the T-step lands 9 mm and 2.3 deg off its plan
   int rejected = 0;
@@ -314,7 +311,7 @@ TEST(FootstepExecutor, ARejectedReAimedStepOverGoesAsPlannedRelativeToTheT) {
   h.reject = [&](const nav::FootstepCommandOut& c) {
     return c.steps.front().action == nav::StepAction::over && rejected++ == 0;
   };
-  h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+  h.plan_goal(goal_at(0.5), plan);
   h.run(0.01);
   h.robot.slip = {0, 0, 0};
   h.run(8.0);
@@ -329,10 +326,8 @@ TEST(FootstepExecutor, ARejectedReAimedStepOverGoesAsPlannedRelativeToTheT) {
 
   // A step-over rejected again as planned fails the goal with the controller's reason.
   Harness g;
-  g.handle(g.executor.on_goal(goal_at(0.5)));
-  g.run(6.0);
   g.reject = [](const nav::FootstepCommandOut& c) { return c.steps.front().action == nav::StepAction::over; };
-  g.handle(g.executor.on_plan(g.requests.at(0).id, plan));
+  g.plan_goal(goal_at(0.5), plan);
   g.run(8.0);
   EXPECT_EQ(g.executor.status().state, nav::NavState::failed);
   EXPECT_NE(g.executor.status().reason.find("not reachable"), std::string::npos) << g.executor.status().reason;
