@@ -449,6 +449,21 @@ TEST(FootstepExecutor, RaisesEveryOtherStopsViewsBesideAnObstacleTallerThanItSte
   EXPECT_NEAR(pitches[1], o.head_pitch, 1e-9) << "low again: the floor near the feet stays in view";
   EXPECT_NEAR(pitches[2], o.raised_head_pitch, 1e-9);
 
+  // raise_every_stop: no low stops between (a passage whose low views hold nothing to align).
+  nav::FootstepExecutorOptions every = o;
+  every.raise_every_stop = true;
+  Harness all(every);
+  all.set_map(map_of([&](double x, double y) { return block(x, y) ? 0.12f : 0.0f; }));
+  all.handle(all.executor.on_goal(goal_at(0.64)));
+  all.run(6.0);
+  all.handle(all.executor.on_plan(all.requests.at(0).id, straight_plan(8)));
+  const size_t first = all.heads.size();
+  all.run(20.0);
+  std::vector<double> every_pitches;
+  for (size_t i = first; i + 2 < all.heads.size(); i += 3) every_pitches.push_back(all.heads[i].pitch);
+  ASSERT_GE(every_pitches.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(every_pitches[i], every.raised_head_pitch, 1e-9) << "stop " << i;
+
   // A 6 cm bar is stepped over: it needs no raised views.
   Harness bar(o);
   bar.set_map(map_of([&](double x, double y) { return block(x, y) ? 0.06f : 0.0f; }));

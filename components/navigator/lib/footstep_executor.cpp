@@ -106,7 +106,7 @@ ExecutorOutput FootstepExecutor::start_looking(ExecutorOutput out) {
   look_yaw_ = look_centre();
   // Alternate raised and low views while a tall obstacle is beside the path: the low ones keep
   // the floor near the feet in view (thesis 5.5), the raised ones see the obstacle's upper part.
-  const bool raise = !raised_last_ && tall_obstacle_ahead();
+  const bool raise = (options_.raise_every_stop || !raised_last_) && tall_obstacle_ahead();
   raised_last_ = raise;
   look_pitch_ = raise ? options_.raised_head_pitch : options_.head_pitch;
   if (raise) out.notes.push_back("an obstacle beside the path is higher than the robot steps: raised views at this stop");

@@ -77,6 +77,10 @@ struct FootstepExecutorOptions {
   double raised_head_pitch = -10.0 * M_PI / 180;  // + the mount's 30 deg = 20 deg down (nao.md: >= -38.5)
   double raise_above = 0.08;                      // m above the highest landing nearby (step-onto: 7 cm)
   double raise_reach = 0.2;                       // m around each planned landing searched (the arms' span)
+  // Every stop beside the obstacle raised instead of every other one: in a passage whose walls
+  // stand at arm height the low views hold too few points for depth_odometry (odometry at every
+  // low stop), while consecutive raised views overlap.
+  bool raise_every_stop = false;
   double look_ahead = 1.0;                       // m of the remaining plan searched for unknown cells
   double settle_s = 0.3;                         // after a chunk before the head turns (the views wait 0.5 s, 5.5)
   double turn_s = 0.6, hold_s = 0.8, sweep_s = 1.0, return_s = 0.5;   // head motion and view times
