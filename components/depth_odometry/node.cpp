@@ -60,6 +60,8 @@ dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
                                                     "deg, a larger correction falls back to odometry");
   o.max_jump_share_of_motion = p.get_in_range("max_jump_share_of_motion", o.max_jump_share_of_motion, 0.0, 1.0,
                                               "the jump bounds grow by this share of odometry's motion since the previous cloud (slip)");
+  o.reanchor_stops = p.get_in_range("reanchor_stops", o.reanchor_stops, 0, 100,
+                                    "clouds after a fallback also aligned to the last cloud placed before it (0: off)");
   auto& e = o.height_edges;
   e.enabled = p.get("height_edges.enabled", e.enabled, "take x, y and yaw that GICP left free from the height images' edges");
   e.resolution = p.get_in_range("height_edges.resolution", e.resolution, 0.002, 0.05, "m per height image cell");
@@ -113,6 +115,11 @@ struct DepthOdometryNode {
       component.log().info("height edges ({} cells, correlation {:.3f}) moved the estimate by ({:+.1f}, {:+.1f}) mm, {:+.2f} deg",
                            s.edges.edge_cells, s.edges.correlation, 1e3 * s.edge_refinement.x(), 1e3 * s.edge_refinement.y(),
                            s.edge_refinement.z() * 180 / M_PI);
+    if (s.reanchored)
+      component.log().info("re-anchored: aligned to the last cloud before a fallback, which turned the chain's estimate by {:+.2f} deg",
+                           s.reanchor_yaw * 180 / M_PI);
+    else if (!s.reanchor_failure.empty())
+      component.log().info("not re-anchored to the last cloud before a fallback: {}", s.reanchor_failure);
     if (s.first)
       component.log().info("first combined cloud ({} points) anchors the corrected frame at ({:.3f}, {:.3f})", s.points, p.x(), p.y());
     else if (s.same_place)

@@ -367,6 +367,40 @@ TEST_F(Fixture, StructureOutOfViewForAStopStillAnchorsTheNextInTheLocalModel) {
   EXPECT_GT(std::abs(frame_to_frame.estimate.translation().y()), 0.012);
 }
 
+TEST_F(Fixture, AfterAFallbackTheNextCloudsAreReAnchoredToTheCloudBeforeIt) {
+  // Stop 1 sees the bar and two blocks (A); stop 2 three other blocks alone (B), which A does not
+  // hold: the alignment is refused and odometry's 3 deg of slip stay in cloud 2. Stop 3 sees A
+  // and B: aligned to cloud 2 alone (the chain) the 3 deg stay; aligned to cloud 1 (the anchor,
+  // placed before the fallback) they are measured.
+  const auto all = test::cluttered_world();
+  test::SyntheticWorld a, b;
+  a.boxes.assign(all.boxes.begin(), all.boxes.begin() + 3);
+  b.boxes.assign(all.boxes.begin() + 3, all.boxes.end());
+  const double slip = 3 * M_PI / 180;
+  auto run = [&](int reanchor_stops) {
+    dodo::DepthOdometryOptions o;
+    o.reanchor_stops = reanchor_stops;
+    dodo::DepthOdometry d(model, o);
+    EXPECT_EQ(stop(d, kSecond, a, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
+    auto second = stop(d, 4 * kSecond, b, standing(0.1, 0, slip), standing(0.1, 0, 0));
+    EXPECT_EQ(second.size(), 1u);
+    if (!second.empty()) {
+      EXPECT_FALSE(second[0].aligned) << "B alone does not fit A";
+    }
+    auto third = stop(d, 7 * kSecond, all, standing(0.1 + 0.1 * std::cos(slip), 0.1 * std::sin(slip), slip), standing(0.2, 0, 0));
+    EXPECT_EQ(third.size(), 1u);
+    return third.empty() ? dodo::OdometryStep{} : third[0];
+  };
+  const auto yaw_error = [](const dodo::OdometryStep& s) { return std::abs(humanav::geometry::yaw_of(s.estimate)) * 180 / M_PI; };
+  const auto reanchored = run(8), chained = run(0);
+  ASSERT_TRUE(reanchored.reanchored) << reanchored.reanchor_failure;
+  EXPECT_NEAR(reanchored.reanchor_yaw * 180 / M_PI, -3.0, 0.5);
+  EXPECT_LT(yaw_error(reanchored), 0.4);
+  EXPECT_NEAR((reanchored.estimate.translation() - standing(0.2, 0, 0).translation()).head<2>().norm(), 0.0, 0.01);
+  EXPECT_FALSE(chained.reanchored);
+  EXPECT_GT(yaw_error(chained), 2.0) << "frame to frame, the slip of the refused stop stays";
+}
+
 /// The surfaces of the cluttered world's boxes, 1 cm apart (no floor).
 pcl::PointCloud<pcl::PointXYZ> cluttered_surface_cloud() {
   pcl::PointCloud<pcl::PointXYZ> scene;
@@ -478,6 +512,9 @@ TEST(DepthOdometryOptions, AreValidated) {
   EXPECT_NE(dodo::validate(o), "");
   o = {};
   o.max_jump_share_of_motion = -0.1;
+  EXPECT_NE(dodo::validate(o), "");
+  o = {};
+  o.reanchor_stops = -1;
   EXPECT_NE(dodo::validate(o), "");
 }
 

@@ -225,6 +225,19 @@ void Aligner::measure_overlap(const pcl::PointCloud<pcl::PointXYZ>& aligned, Ali
   a.inlier_rms = inliers ? std::sqrt(sum / static_cast<double>(inliers)) : INFINITY;
 }
 
+double Aligner::overlap_at(const PreparedCloud& source, const PreparedCloud& target, const geometry::Pose3& pose, double distance) {
+  if (!source.points || !target.points || source.points->empty() || target.points->empty()) return 0;
+  pcl::search::KdTree<pcl::PointXYZ> tree;
+  tree.setInputCloud(target.points);
+  Cloud moved;
+  pcl::transformPointCloud(*source.points, moved, Eigen::Affine3f(pose.matrix().cast<float>()));
+  pcl::Indices index(1);
+  std::vector<float> squared(1);
+  size_t near = 0;
+  for (const auto& p : moved) near += tree.nearestKSearch(p, 1, index, squared) == 1 && squared[0] <= distance * distance;
+  return static_cast<double>(near) / static_cast<double>(moved.size());
+}
+
 /// The information of the point-to-plane problem at the solution, H = sum J^T J with
 /// J = [n^T, (p x n)^T] (target normals n: the flat direction of GICP's target covariances, p the
 /// aligned source point, local frame). Its eigenvectors with small eigenvalues are directions
@@ -340,7 +353,8 @@ void Aligner::finish(Cloud& aligned, const Cloud& source_local, const geometry::
                 std::to_string(1000 * a.inlier_rms) + " mm";
 }
 
-Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geometry::Pose3& guess, const Eigen::Vector3d& centre) {
+Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geometry::Pose3& guess, const Eigen::Vector3d& centre,
+                         bool wide_retry) {
   Alignment a;
   const double t0 = thread_cpu_seconds();
   if (source.points->size() < options_.min_points || target.points->size() < options_.min_points) {
@@ -367,7 +381,7 @@ Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geo
   // A turn in place that slipped leaves the guess several degrees off: points 1.5 m away then sit
   // beyond max_correspondence_distance of their match, and GICP stops in a wrong minimum. Again
   // from the same guess with a wide basin, refined with the normal distance, judged alike.
-  if (!a.failure.empty() && options_.retry_correspondence_distance > options_.max_correspondence_distance) {
+  if (wide_retry && !a.failure.empty() && options_.retry_correspondence_distance > options_.max_correspondence_distance) {
     Alignment wide;
     g.setMaxCorrespondenceDistance(options_.retry_correspondence_distance);
     g.align(aligned, local_guess.matrix().cast<float>());

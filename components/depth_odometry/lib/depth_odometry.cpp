@@ -14,6 +14,7 @@ std::string validate(const DepthOdometryOptions& o) {
   if (auto why = validate(o.aligner); !why.empty()) return why;
   if (auto why = validate(o.height_edges); !why.empty()) return why;
   if (o.model_clouds < 1 || o.model_clouds > 20) return "model_clouds must be in [1, 20]";
+  if (o.reanchor_stops < 0) return "reanchor_stops must be non-negative";
   if (!(o.max_jump_translation > 0) || !(o.max_jump_rotation > 0)) return "max_jump_translation and max_jump_rotation must be positive";
   if (!(o.max_jump_share_of_motion >= 0 && o.max_jump_share_of_motion <= 1)) return "max_jump_share_of_motion must be in [0, 1]";
   if (!(o.max_level_angle > 0)) return "max_level_angle must be positive";
@@ -145,10 +146,10 @@ void DepthOdometry::refine_with_height_edges(const CombinedCloud& cloud, Odometr
   pcl::transformPointCloud(*placed, *previous_raw_, Eigen::Affine3f(step.matrix().cast<float>()));
 }
 
-void DepthOdometry::add_to_model(PreparedCloud&& cloud, double head_pitch) {
+bool DepthOdometry::add_to_model(PreparedCloud&& cloud, double head_pitch) {
   aligner_.ensure_covariances(cloud);
   target_.reset();
-  if (!cloud.covariances) return;   // too few points to be a target
+  if (!cloud.covariances) return false;   // too few points to be a target
   model_.push_front(Aligner::transformed(cloud, correction_));
   model_pitch_.push_front(head_pitch);
   while (model_.size() > static_cast<size_t>(std::max(1, options_.model_clouds))) {
@@ -159,6 +160,7 @@ void DepthOdometry::add_to_model(PreparedCloud&& cloud, double head_pitch) {
     model_.pop_back();
     model_pitch_.pop_back();
   }
+  return true;
 }
 
 PreparedCloud& DepthOdometry::target_for(double head_pitch, size_t& clouds) {
@@ -174,6 +176,48 @@ PreparedCloud& DepthOdometry::target_for(double head_pitch, size_t& clouds) {
   }
   clouds = model_.size() + (with_other ? 1 : 0);
   return *target_;
+}
+
+void DepthOdometry::try_reanchor(PreparedCloud& prepared, const CombinedCloud& cloud, const geometry::Pose3& guess, OdometryStep& s) {
+  if (stops_since_fallback_ < 0) return;
+  const auto anchor = std::find_if(anchors_.begin(), anchors_.end(),
+                                   [&](const Anchor& a) { return options_.views.same_angle(a.head_pitch, cloud.head_pitch); });
+  if (anchor == anchors_.end()) return;
+  const geometry::Pose3 chained = s.aligned ? s.alignment.transform : guess;
+  // Cheap first: GICP from the chain's pose moves points by a few centimetres at most, so an
+  // anchor that few points come near cannot fit (most anchors after a turn or a new scene).
+  const auto& a_o = options_.aligner;
+  if (const double near = Aligner::overlap_at(prepared, anchor->cloud, chained, a_o.max_correspondence_distance); near < a_o.min_overlap) {
+    s.reanchor_failure = "only " + std::to_string(static_cast<int>(100 * near)) + " % of the points lie within " +
+                         std::to_string(static_cast<int>(100 * a_o.max_correspondence_distance)) + " cm of the anchor";
+    return;
+  }
+  // No wide-basin retry: the chain's result is a good guess, and a retry that fails costs two
+  // more GICP runs (0.3-0.9 s per stop on the drift bench).
+  Alignment a = aligner_.align(prepared, anchor->cloud, chained, chained * cloud.torso_in_odom.translation(), false);
+  const geometry::Pose3 from_chain = chained * cloud.torso_in_odom, found = a.transform * cloud.torso_in_odom;
+  s.reanchor_failure = a.failure.empty() ? jump_too_large(from_chain, found, geometry::relative(anchor->odometry, cloud.torso_in_odom))
+                                         : a.failure;
+  if (!s.reanchor_failure.empty()) {
+    s.other_alignment_seconds = a.seconds;
+    return;
+  }
+  s.other_alignment_seconds = s.alignment.seconds;
+  s.reanchor_yaw = geometry::yaw_of(geometry::relative(from_chain, found));
+  s.alignment = std::move(a);
+  s.aligned = s.reanchored = true;
+  s.fallback.clear();
+}
+
+void DepthOdometry::update_anchors(const OdometryStep& s, double head_pitch, bool added) {
+  if (options_.reanchor_stops <= 0) return;
+  if (s.reanchored || stops_since_fallback_ >= options_.reanchor_stops) stops_since_fallback_ = -1;   // resolved, or given up
+  else if (stops_since_fallback_ >= 0) ++stops_since_fallback_;
+  else if (!s.aligned && !s.first && added) stops_since_fallback_ = 0;   // an odometry-placed cloud is in the model now
+  if (stops_since_fallback_ >= 0 || !added) return;
+  const auto same = [&](const Anchor& a) { return options_.views.same_angle(a.head_pitch, head_pitch); };
+  anchors_.erase(std::remove_if(anchors_.begin(), anchors_.end(), same), anchors_.end());
+  anchors_.push_back({model_.front(), head_pitch, s.odometry});
 }
 
 OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
@@ -218,6 +262,7 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
       s.fallback += " (its result: " + signed_jump(guessed, found) + ")";
     if (s.fallback.empty()) s.fallback = jump_too_large(guessed, found, geometry::relative(previous_odometry_, cloud.torso_in_odom));
     s.aligned = s.fallback.empty();
+    try_reanchor(prepared, cloud, guess, s);
   }
   previous_seen_ = true;
   previous_odometry_ = cloud.torso_in_odom;
@@ -229,7 +274,8 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   s.correction = correction_;
   s.estimate = correction_ * cloud.torso_in_odom;
   s.stance_sole = correction_ * cloud.stance_sole_in_odom;
-  add_to_model(std::move(prepared), cloud.head_pitch);
+  const bool added = add_to_model(std::move(prepared), cloud.head_pitch);
+  update_anchors(s, cloud.head_pitch, added);
   return s;
 }
 

@@ -37,7 +37,7 @@ Eigen::Vector3d step_position_error(const ClutterDriftResult& r, size_t i, human
 struct Summary {
   double depth_cm = NAN, depth_deg = NAN, odometry_cm = NAN, odometry_deg = NAN;
   double alignment_s = NAN, plain_s = NAN, heightmap_ms = NAN;
-  int aligned = 0, fallbacks = 0, same_place = 0, edge_refined = 0, retried = 0;
+  int aligned = 0, fallbacks = 0, same_place = 0, edge_refined = 0, retried = 0, reanchored = 0;
   // RMS over the stops of the error of the motion since the previous stop: less at the mercy of
   // errors cancelling than the endpoint drift.
   double step_yaw_rms_deg = NAN, step_xy_rms_cm = NAN;
@@ -65,6 +65,7 @@ Summary summarise(const ClutterDriftResult& r) {
     st.aligned ? ++s.aligned : ++s.fallbacks;
     s.edge_refined += st.edge_refined;
     s.retried += st.retried;
+    s.reanchored += st.reanchored;
   }
   for (const auto& st : r.stops) map.push_back(st.heightmap_ms);
   double yaw2 = 0, xy2 = 0;
@@ -110,7 +111,7 @@ void print_table(const ClutterDriftResult& r, const Summary& s) {
                 step_yaw_error(r, i, &Stop::odometry), step_yaw_error(r, i, &Stop::estimate), dp.x(), dp.y(),
                 100 * st.odometry_sole_z_error, 100 * st.sole_z_error,
                 st.alignment_s, st.plain_alignment_s, st.heightmap_ms,
-                i == 0 ? "first" : st.aligned ? "GICP" : st.same_place ? "same place" : ("fallback: " + st.fallback).c_str());
+                i == 0 ? "first" : st.reanchored ? "GICP, re-anchored" : st.aligned ? "GICP" : st.same_place ? "same place" : ("fallback: " + st.fallback).c_str());
   }
   std::printf("\n%-34s %10s %10s %10s\n", "", "measured", "target", "thesis");
   std::printf("%-34s %10.2f %10s %10.1f\n", "depth_odometry drift cm/m", s.depth_cm, "<= 3", 5.9);
@@ -129,8 +130,8 @@ void print_table(const ClutterDriftResult& r, const Summary& s) {
   std::printf("%-34s %10.1f\n", "heightmap floor error mm (p95 |e|)", e.floor_p95_abs_mm);
   std::printf("%-34s %10.2f\n", "heightmap cells > 2 cm too high %", e.too_high_pct);
   std::printf("%-34s %10.1f %10s\n", "bar width as mapped mm (median)", e.bar_width_mm, "40");
-  std::printf("walked %.2f m in %zu stops; %d aligned (%d by the wide-basin retry), %d fell back to odometry, %d at the previous stop's place, %d refined by height edges; %u collisions, %u falls%s%s\n",
-              r.walked(), r.stops.size(), s.aligned, s.retried, s.fallbacks, s.same_place, s.edge_refined, r.collisions, r.falls, r.error.empty() ? "" : "; COURSE FAILED: ",
+  std::printf("walked %.2f m in %zu stops; %d aligned (%d by the wide-basin retry, %d re-anchored), %d fell back to odometry, %d at the previous stop's place, %d refined by height edges; %u collisions, %u falls%s%s\n",
+              r.walked(), r.stops.size(), s.aligned, s.retried, s.reanchored, s.fallbacks, s.same_place, s.edge_refined, r.collisions, r.falls, r.error.empty() ? "" : "; COURSE FAILED: ",
               r.error.c_str());
 }
 
@@ -170,6 +171,7 @@ void write_json(const ClutterDriftResult& r, const Summary& s, const humanav::be
       << "  \"height_edge_refined_stops\": " << s.edge_refined << ",\n"
       << "  \"retry_correspondence_distance\": " << o.depth.aligner.retry_correspondence_distance << ",\n"
       << "  \"retried_stops\": " << s.retried << ",\n"
+      << "  \"reanchor_stops\": " << o.depth.reanchor_stops << ",\n  \"reanchored_stops\": " << s.reanchored << ",\n"
       << "  \"collisions\": " << r.collisions << ",\n  \"falls\": " << r.falls << ",\n"
       << "  \"course_error\": \"" << r.error << "\",\n"
       << "  \"thesis\": {\"depth_cm_per_m\": 5.9, \"depth_deg_per_m\": 0.99, \"odometry_cm_per_m\": 15.3, "
@@ -256,6 +258,8 @@ int main(int argc, char** argv) {
                  "a failed alignment runs again with this correspondence distance (AlignerOptions::retry_correspondence_distance; 0: off)");
   app.add_option("--jump-share", options.depth.max_jump_share_of_motion,
                  "the jump bounds grow by this share of odometry's motion (DepthOdometryOptions::max_jump_share_of_motion; 0: fixed)");
+  app.add_option("--reanchor-stops", options.depth.reanchor_stops,
+                 "clouds after a fallback also aligned to the last cloud before it (DepthOdometryOptions::reanchor_stops; 0: off)");
   bool no_free_space = false;
   app.add_flag("--no-free-space", no_free_space, "the heightmap keeps cells that rays pass under (HeightFilterOptions::free_space_band 0)");
   CLI11_PARSE(app, argc, argv);

@@ -222,9 +222,10 @@ class Course {
     s.aligned = step.aligned;
     s.same_place = step.same_place;
     s.fallback = step.fallback;
-    s.alignment_s = step.prepare_seconds + step.alignment.seconds + step.edges.seconds;
+    s.alignment_s = step.prepare_seconds + step.alignment.seconds + step.other_alignment_seconds + step.edges.seconds;
     s.edge_refined = !step.edge_refinement.isZero();
     s.retried = step.aligned && step.alignment.retried;
+    s.reanchored = step.reanchored;
     s.points = step.points;
     s.aligned_points = step.aligned_points;
     s.heightmap_ms = 1e3 * heightmap_.insert(c, step.correction).insert.seconds;

@@ -41,6 +41,7 @@ struct Stop {
   double alignment_s = 0;                  // ground removal + thinning + GICP (+ height edges)
   bool edge_refined = false;               // the height edges moved the estimate
   bool retried = false;                    // aligned by the wide-basin retry (AlignerOptions::retry_correspondence_distance)
+  bool reanchored = false;                 // aligned to the last cloud before a fallback (DepthOdometryOptions::reanchor_stops)
   double plain_alignment_s = 0;            // plain GICP on the raw clouds (0: not run)
   double heightmap_ms = 0;
   size_t points = 0, aligned_points = 0;

@@ -102,9 +102,14 @@ class Aligner {
   /// Aligns `source` to `target` starting from `guess`; stores the source's covariances in it.
   /// GICP runs on both clouds shifted by -centre (a point near the robot): rotations are then
   /// about the robot, not about a distant origin where they couple with translation and make
-  /// the optimisation ill-conditioned. A shift leaves the covariances unchanged.
+  /// the optimisation ill-conditioned. A shift leaves the covariances unchanged. `wide_retry`
+  /// false: no second run from the wide basin after a failure (a check from a good guess).
   Alignment align(PreparedCloud& source, PreparedCloud& target, const geometry::Pose3& guess,
-                  const Eigen::Vector3d& centre = Eigen::Vector3d::Zero());
+                  const Eigen::Vector3d& centre = Eigen::Vector3d::Zero(), bool wide_retry = true);
+
+  /// The fraction of `source`'s points, moved by `pose`, that have a point of `target` within
+  /// `distance`: whether an alignment from that pose can reach min_overlap at all.
+  static double overlap_at(const PreparedCloud& source, const PreparedCloud& target, const geometry::Pose3& pose, double distance);
 
   const AlignerOptions& options() const { return options_; }
   /// Overrides options().estimate_tilt for the next alignments.

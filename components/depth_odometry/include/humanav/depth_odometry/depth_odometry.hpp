@@ -81,6 +81,14 @@ struct DepthOdometryOptions {
   // clouds' height images where those fix them (height_edges.hpp): on the steps the treads'
   // edges fix the yaw that ground-removed GICP cannot see.
   HeightEdgeOptions height_edges;
+  // Re-anchoring after a fallback. Aligned to the previous cloud, every cloud after a stop that
+  // fell back to odometry keeps that stop's odometry error: clutter_passage seed 2 turned in
+  // place, one refused stop kept 3.2 deg of the turn's slip, and the 30 stops after it all
+  // aligned and all stayed 3.5 deg off (two arm contacts in the slot). For up to reanchor_stops
+  // clouds after the fallback each one is also aligned to the anchor - the newest cloud at its
+  // head pitch placed before the fallback - and when that fits (the same tests, the jump bound
+  // grown by the motion since the anchor) its result replaces the chain's. 0: off.
+  int reanchor_stops = 4;
 };
 
 /// Why the options are unusable (empty when fine).
@@ -96,6 +104,10 @@ struct OdometryStep {
   bool first = false;                            // the first cloud: x_0 = x_hat_0, nothing to align
   bool same_place = false;                       // the robot has not moved since the last stop: its correction holds
   bool aligned = false;                          // GICP was used
+  bool reanchored = false;                       // aligned to the anchor before a fallback (reanchor_stops)
+  double reanchor_yaw = 0;                       // rad the anchor's result turned the chain's
+  std::string reanchor_failure;                  // why the anchor's alignment was not used (tried and refused)
+  double other_alignment_seconds = 0;            // of the alignment not kept in `alignment` (chain or anchor)
   std::string fallback;                          // why odometry was used instead (empty: aligned or first)
   Alignment alignment;
   size_t points = 0, ground_points = 0, aligned_points = 0;
@@ -145,11 +157,22 @@ class DepthOdometry {
   std::optional<double> floor_below_sole(const PreparedCloud& prepared, const CombinedCloud& cloud) const;
   /// The median height of the previous cloud's points around `xy` within max_surface_offset of `near_z`.
   std::optional<double> surface_seen_at(const Eigen::Vector2d& xy, double near_z) const;
-  void add_to_model(PreparedCloud&& cloud, double head_pitch);
+  /// false: too few points to be a target (not added).
+  bool add_to_model(PreparedCloud&& cloud, double head_pitch);
   /// Takes from the height edges of `cloud` against the previous one what the alignment left free.
   void refine_with_height_edges(const CombinedCloud& cloud, OdometryStep& s);
   /// The target for a cloud at `head_pitch`: the model, and the newest earlier cloud at that pitch.
   PreparedCloud& target_for(double head_pitch, size_t& clouds);
+  /// After a fallback: aligns `prepared` to the anchor at its pitch and, when that fits, takes it.
+  void try_reanchor(PreparedCloud& prepared, const CombinedCloud& cloud, const geometry::Pose3& guess, OdometryStep& s);
+  /// Keeps the cloud just added to the model as its pitch's anchor, or counts a stop after a fallback.
+  void update_anchors(const OdometryStep& s, double head_pitch, bool added);
+
+  struct Anchor {
+    PreparedCloud cloud;                          // corrected frame
+    double head_pitch = 0;
+    geometry::Pose3 odometry;                     // torso_in_odom at it
+  };
 
   DepthOdometryOptions options_;
   ViewCollector views_;
@@ -166,6 +189,8 @@ class DepthOdometry {
   std::optional<double> floor_height_;            // of the floor under the last stop's stance sole, corrected frame
   double last_below_sole_ = 0;                    // how far the last floor seen lay below odometry's stance sole
   pcl::PointCloud<pcl::PointXYZ>::Ptr previous_raw_;   // the last combined cloud, corrected frame (height edges)
+  std::vector<Anchor> anchors_;                   // per head pitch, the newest cloud placed without a fallback since
+  int stops_since_fallback_ = -1;                 // -1: none pending, else clouds since the fallback
 };
 
 }  // namespace humanav::depth_odometry
