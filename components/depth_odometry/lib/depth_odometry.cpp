@@ -211,10 +211,11 @@ void DepthOdometry::try_reanchor(PreparedCloud& prepared, const CombinedCloud& c
 
 void DepthOdometry::update_anchors(const OdometryStep& s, double head_pitch, bool added) {
   if (options_.reanchor_stops <= 0) return;
-  if (s.reanchored || stops_since_fallback_ >= options_.reanchor_stops) stops_since_fallback_ = -1;   // resolved, or given up
-  else if (stops_since_fallback_ >= 0) ++stops_since_fallback_;
-  else if (!s.aligned && !s.first && added) stops_since_fallback_ = 0;   // an odometry-placed cloud is in the model now
-  if (stops_since_fallback_ >= 0 || !added) return;
+  const bool fallback = !s.aligned && !s.first && added;   // an odometry-placed cloud is in the model now
+  if (s.reanchored) stops_since_fallback_ = -1;
+  else if (stops_since_fallback_ >= 0 && ++stops_since_fallback_ >= options_.reanchor_stops) stops_since_fallback_ = -1;   // the chain stands
+  else if (stops_since_fallback_ < 0 && fallback) stops_since_fallback_ = 0;
+  if (stops_since_fallback_ >= 0 || !added || fallback) return;   // a fallback's cloud is no anchor
   const auto same = [&](const Anchor& a) { return options_.views.same_angle(a.head_pitch, head_pitch); };
   anchors_.erase(std::remove_if(anchors_.begin(), anchors_.end(), same), anchors_.end());
   anchors_.push_back({model_.front(), head_pitch, s.odometry});
