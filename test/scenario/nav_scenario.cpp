@@ -215,6 +215,8 @@ struct Result {
   std::vector<std::vector<PlannedSole>> footstep_plans;   // odom frame, as received
   uint32_t footstep_plans_empty = 0;
   double sim_start_s = 0, sim_end_s = 0, wall_s = 0, path_length = 0, final_distance = NAN;
+  // clutter: how far the true torso ended from the last goal reached (the navigator judges by its estimate)
+  std::optional<double> true_goal_distance;
   std::string last_event;
 };
 
@@ -517,7 +519,8 @@ void write_json(const std::string& path, const std::string& name, const std::str
       << ",\n  \"depth_odometry_drift_deg_per_m\": " << per_metre(r.estimate_yaw_drift, 180 / M_PI)
       << ",\n  \"odometry_drift_cm_per_m\": " << per_metre(r.odometry_drift, 100)
       << ",\n  \"odometry_drift_deg_per_m\": " << per_metre(r.odometry_yaw_drift, 180 / M_PI)
-      << ",\n  \"footstep_plans\": " << r.footstep_plans.size() << ",\n  \"footstep_plans_empty\": " << r.footstep_plans_empty;
+      << ",\n  \"footstep_plans\": " << r.footstep_plans.size() << ",\n  \"footstep_plans_empty\": " << r.footstep_plans_empty
+      << ",\n  \"true_goal_distance_m\": " << (r.true_goal_distance ? fmt(*r.true_goal_distance) : std::string("null"));
   }
   f << ",\n  \"outcomes\": [";
   for (size_t i = 0; i < r.goal_outcomes.size(); ++i) f << (i ? ", " : "") << json_string(r.goal_outcomes[i]);
@@ -666,6 +669,11 @@ int main(int argc, char** argv) {
   }
   r.sim_end_s = runner.sim_now_s();
   r.wall_s = wall_elapsed();
+  if (scenario.clutter && runner.odom_anchor() && !r.truth.empty() && r.goals_reached > 0) {
+    const auto& g = scenario.goals[r.goals_reached - 1];
+    const Eigen::Vector3d goal_in_world = *runner.odom_anchor() * Eigen::Vector3d(g.x, g.y, 0);
+    r.true_goal_distance = (r.truth.back() - goal_in_world.head<2>()).norm();
+  }
   pump(false);
   stack.signal(SIGTERM);
   stack.wait(std::chrono::milliseconds(15000));
@@ -690,6 +698,8 @@ int main(int argc, char** argv) {
   std::cerr << "[nav_scenario] " << name << ": " << r.goals_reached << "/" << scenario.goals.size()
             << " goals, collisions " << collisions << " (self " << self_collisions << "), horizontal error mean " << fmt(mean) << " m max " << fmt(max)
             << " m over " << r.errors.size() << " estimates, " << fmt(r.sim_end_s - r.sim_start_s) << " s sim, "
-            << fmt(r.wall_s) << " s wall -> " << (out / (name + ".json")).string() << "\n";
+            << fmt(r.wall_s) << " s wall"
+            << (r.true_goal_distance ? ", the true torso " + fmt(*r.true_goal_distance) + " m from the last goal reached" : std::string())
+            << " -> " << (out / (name + ".json")).string() << "\n";
   return r.goals_reached == scenario.goals.size() && collisions == 0 && self_collisions == 0 && falls == 0 ? 0 : 1;
 }
