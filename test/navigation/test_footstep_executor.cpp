@@ -244,26 +244,6 @@ TEST(FootstepExecutor, ReplansFromFeetSideBySideWhenThePlanIsInvalidated) {
   EXPECT_EQ(h.executor.status().state, nav::NavState::replanning);
 }
 
-TEST(FootstepExecutor, BesideAWallAtArmHeightItReplansWithoutSquaringUp) {
-  // The same invalidation with a 0.3 m wall 0.15 m beside the path: a squaring step would swing
-  // the arms unchecked next to it, so the plan starts from the feet as they stand.
-  Harness h;
-  h.set_map(map_of([](double, double y) { return y > 0.15 && y < 0.25 ? 0.3f : 0.0f; }));
-  h.handle(h.executor.on_goal(goal_at(0.48)));
-  h.run(6.0);
-  const uint32_t first = h.requests.at(0).id;
-  h.handle(h.executor.on_plan(first, straight_plan(7)));
-  h.run(0.1);
-  ASSERT_EQ(h.commands.size(), 1u);
-  h.handle(h.executor.on_plan(first, {}, "", false));
-  h.run(8.0);
-  EXPECT_EQ(h.commands.size(), 1u) << "no squaring step";
-  ASSERT_EQ(h.requests.size(), 2u) << "it asks again at once";
-  bool said = false;
-  for (const auto& n : h.notes) said |= n.find("not squaring up") != std::string::npos;
-  EXPECT_TRUE(said);
-}
-
 TEST(FootstepExecutor, ReplansWhenTheStanceSoleIsTooFarFromThePlan) {
   Harness h;
   h.robot.slip = {0.0, 0.03, 0.0};   // 3 cm sideways per step: more than max_deviation

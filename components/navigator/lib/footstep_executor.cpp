@@ -290,28 +290,8 @@ ExecutorOutput FootstepExecutor::decide(ExecutorOutput out) {
   }
   have_plan_ = false;
   invalidated_.clear();
-  if (!feet_together()) {
-    // The squaring step is no planned action: nothing checked its swept volume against the map.
-    // Beside a wall at arm height (the passage's slot) its arm swing touched the wall
-    // (clutter_passage seeds 1 and 2, three contacts). There the plan starts from the feet as
-    // they stand; its first step swings the foot from where it is.
-    if (!tall_obstacle_beside_feet()) return square_up(std::move(out));
-    out.notes.push_back("not squaring up beside an obstacle higher than the robot steps: planning from the feet as they stand");
-  }
+  if (!feet_together()) return square_up(std::move(out));
   return request_plan(std::move(out));
-}
-
-/// A known cell within raise_reach of the feet's centre that is raise_above higher than the
-/// ground under the stance sole (the body passes beside it, not over it).
-bool FootstepExecutor::tall_obstacle_beside_feet() const {
-  if (!feet_ || !map_) return false;
-  const Pose2 stance = feet_->sole(feet_->stance), c = feet_->centre();
-  const double ground = map_->height_at(stance.x, stance.y).value_or(0.0);
-  const double step = 2 * map_->resolution, r = options_.raise_reach;
-  for (double y = c.y - r; y <= c.y + r; y += step)
-    for (double x = c.x - r; x <= c.x + r; x += step)
-      if (const auto h = map_->height_at(x, y); h && *h > ground + options_.raise_above) return true;
-  return false;
 }
 
 ExecutorOutput FootstepExecutor::request_plan(ExecutorOutput out) {

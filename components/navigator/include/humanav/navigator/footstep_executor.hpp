@@ -4,8 +4,7 @@
 //   1. stands, looks left and right (head yaw +-17 deg, camera 50 deg down) so that
 //      depth_odometry and the heightmap get a combined cloud (5.5), and waits for both updates;
 //   2. asks the footstep planner for a plan from where the feet are (feet side by side: it first
-//      squares up with one sideways step when they are not, unless an obstacle higher than the
-//      robot steps stands within the arms' reach - that step is checked by nobody);
+//      squares up with one sideways step when they are not);
 //   3. executes the plan with the walking engine, two footsteps at a time (a T-step with its
 //      step-over / onto / down is one chunk), each chunk's first step aimed from the measured
 //      stance sole at the planned landing so that slip does not accumulate;
@@ -177,7 +176,6 @@ class FootstepExecutor {
   /// from the measured one (after the controller rejected the re-aimed lead).
   ExecutorOutput send_chunk(ExecutorOutput out, bool as_planned = false);
   ExecutorOutput square_up(ExecutorOutput out);
-  bool tall_obstacle_beside_feet() const;
   ExecutorOutput fail(const std::string& why, ExecutorOutput out = {});
   std::optional<std::string> why_replan() const;
   /// The last executed step was a T-step: only its special action can follow (5.4).
