@@ -669,10 +669,9 @@ int main(int argc, char** argv) {
   }
   r.sim_end_s = runner.sim_now_s();
   r.wall_s = wall_elapsed();
-  if (scenario.clutter && runner.odom_anchor() && !r.truth.empty() && r.goals_reached > 0) {
+  if (scenario.clutter && !r.truth.empty() && r.goals_reached > 0) {   // goals are world positions
     const auto& g = scenario.goals[r.goals_reached - 1];
-    const Eigen::Vector3d goal_in_world = *runner.odom_anchor() * Eigen::Vector3d(g.x, g.y, 0);
-    r.true_goal_distance = (r.truth.back() - goal_in_world.head<2>()).norm();
+    r.true_goal_distance = (r.truth.back() - Eigen::Vector2d(g.x, g.y)).norm();
   }
   pump(false);
   stack.signal(SIGTERM);
