@@ -226,9 +226,9 @@ nav::FootstepExecutorOptions read_footstep_options(humanav::runtime::Params& p) 
   o.max_travel_look_yaw = deg * p.get_in_range("footsteps.max_travel_look_yaw_deg", o.max_travel_look_yaw / deg, 0.0, 100.0,
                                                "walking sideways, the views' centre turns this far along the way");
   o.raised_head_pitch = deg * p.get_in_range("footsteps.raised_head_pitch_deg", o.raised_head_pitch / deg, -38.0, 29.0,
-                                             "HeadPitch of the raised views beside tall obstacles (every other stop)");
+                                             "HeadPitch of the raised views beside tall obstacles");
   o.raise_every_stop = p.get("footsteps.raise_every_stop", o.raise_every_stop,
-                             "raise the views at every stop beside a tall obstacle, not every other one");
+                             "raise the views at every stop beside a tall obstacle (false: every other one)");
   o.raise_above = p.get_in_range("footsteps.raise_above", o.raise_above, 0.01, 1.0,
                                  "m above the plan's landings: a cell this high near the path asks for raised views");
   o.settle_s = p.get_in_range("footsteps.settle_s", o.settle_s, 0.01, 5.0, "s standing before the head turns");

@@ -426,8 +426,9 @@ TEST(FootstepExecutor, WalkingSidewaysTheViewsLookAlongTheWay) {
   for (const auto& head : ahead.heads) EXPECT_LE(std::abs(head.yaw), o.view_yaw + 1e-9);
 }
 
-TEST(FootstepExecutor, RaisesEveryOtherStopsViewsBesideAnObstacleTallerThanItSteps) {
+TEST(FootstepExecutor, RaisesTheViewsBesideAnObstacleTallerThanItStepsAtEveryOrEveryOtherStop) {
   nav::FootstepExecutorOptions o;
+  o.raise_every_stop = false;
   Harness h(o);
   // Floor, and a 12 cm block 0.15 m beside the straight path from x 0.3 on (a passage wall).
   const auto block = [](double x, double y) { return x > 0.3 && y > 0.2 && y < 0.4; };
@@ -449,9 +450,8 @@ TEST(FootstepExecutor, RaisesEveryOtherStopsViewsBesideAnObstacleTallerThanItSte
   EXPECT_NEAR(pitches[1], o.head_pitch, 1e-9) << "low again: the floor near the feet stays in view";
   EXPECT_NEAR(pitches[2], o.raised_head_pitch, 1e-9);
 
-  // raise_every_stop: no low stops between (a passage whose low views hold nothing to align).
-  nav::FootstepExecutorOptions every = o;
-  every.raise_every_stop = true;
+  // raise_every_stop (the default): no low stops between (a passage whose low views hold nothing to align).
+  nav::FootstepExecutorOptions every;
   Harness all(every);
   all.set_map(map_of([&](double x, double y) { return block(x, y) ? 0.12f : 0.0f; }));
   all.handle(all.executor.on_goal(goal_at(0.64)));

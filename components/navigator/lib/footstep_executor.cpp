@@ -104,8 +104,8 @@ ExecutorOutput FootstepExecutor::start_looking(ExecutorOutput out) {
   phase_since_ns_ = now_ns_;
   look_stage_ = 0;
   look_yaw_ = look_centre();
-  // Alternate raised and low views while a tall obstacle is beside the path: the low ones keep
-  // the floor near the feet in view (thesis 5.5), the raised ones see the obstacle's upper part.
+  // Raised views while a tall obstacle is beside the path, at every stop or alternating with low
+  // ones that keep the floor near the feet in view (thesis 5.5).
   const bool raise = (options_.raise_every_stop || !raised_last_) && tall_obstacle_ahead();
   raised_last_ = raise;
   look_pitch_ = raise ? options_.raised_head_pitch : options_.head_pitch;

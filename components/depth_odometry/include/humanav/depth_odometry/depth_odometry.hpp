@@ -54,7 +54,7 @@ struct DepthOdometryOptions {
   // in view consecutive errors do not add up. On the clutter course 3 was not better than 1
   // (docs/depth_odometry.md): the thesis' frame-to-frame stays the default.
   int model_clouds = 1;
-  // Beside tall obstacles the navigator raises every other stop's views; a raised cloud meets
+  // Beside tall obstacles the navigator raises the views (every stop or every other); a raised cloud meets
   // only 5-9 % of a low one within 2 cm and GICP is refused. true: when none of the model's
   // clouds was taken at this cloud's head pitch, the newest earlier one that was joins the target.
   bool match_view_pitch = true;

@@ -73,14 +73,16 @@ struct FootstepExecutorOptions {
   // Raised views: at 50 deg down the camera sees nothing above ~0.2 m beyond its minimum range,
   // so an obstacle the body passes beside (a passage) is never seen at arm height. When a cell
   // beside the plan ahead is raise_above higher than the plan's own landings there (more than
-  // the robot steps onto, 5.4), every other stop takes its two views at raised_head_pitch.
+  // the robot steps onto, 5.4), the stops take their two views at raised_head_pitch.
   double raised_head_pitch = -10.0 * M_PI / 180;  // + the mount's 30 deg = 20 deg down (nao.md: >= -38.5)
   double raise_above = 0.08;                      // m above the highest landing nearby (step-onto: 7 cm)
   double raise_reach = 0.2;                       // m around each planned landing searched (the arms' span)
-  // Every stop beside the obstacle raised instead of every other one: in a passage whose walls
-  // stand at arm height the low views hold too few points for depth_odometry (odometry at every
-  // low stop), while consecutive raised views overlap.
-  bool raise_every_stop = false;
+  // Every stop beside the obstacle raised (true), or every other one (false, the low stops keep
+  // the floor near the feet in view): in a passage whose walls stand at arm height the low views
+  // hold too few points for depth_odometry, and a raised cloud two stops back shares too little
+  // with the new one while the robot turns into the slot (clutter_passage: 3-10 refused stops per
+  // run alternating, 1-3 raising every stop; docs/navigation_in_clutter.md).
+  bool raise_every_stop = true;
   double look_ahead = 1.0;                       // m of the remaining plan searched for unknown cells
   double settle_s = 0.3;                         // after a chunk before the head turns (the views wait 0.5 s, 5.5)
   double turn_s = 0.6, hold_s = 0.8, sweep_s = 1.0, return_s = 0.5;   // head motion and view times
