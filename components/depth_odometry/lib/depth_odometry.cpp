@@ -187,7 +187,10 @@ void DepthOdometry::try_reanchor(PreparedCloud& prepared, const CombinedCloud& c
   // Cheap first: GICP from the chain's pose moves points by a few centimetres at most, so an
   // anchor that few points come near cannot fit (most anchors after a turn or a new scene).
   const auto& a_o = options_.aligner;
-  if (const double near = Aligner::overlap_at(prepared, anchor->cloud, chained, a_o.max_correspondence_distance); near < a_o.min_overlap) {
+  const double t0 = process::thread_cpu_seconds();
+  const double near = Aligner::overlap_at(prepared, anchor->cloud, chained, a_o.max_correspondence_distance);
+  s.other_alignment_seconds = process::thread_cpu_seconds() - t0;
+  if (near < a_o.min_overlap) {
     s.reanchor_failure = "only " + std::to_string(static_cast<int>(100 * near)) + " % of the points lie within " +
                          std::to_string(static_cast<int>(100 * a_o.max_correspondence_distance)) + " cm of the anchor";
     return;
@@ -199,10 +202,10 @@ void DepthOdometry::try_reanchor(PreparedCloud& prepared, const CombinedCloud& c
   s.reanchor_failure = a.failure.empty() ? jump_too_large(from_chain, found, geometry::relative(anchor->odometry, cloud.torso_in_odom))
                                          : a.failure;
   if (!s.reanchor_failure.empty()) {
-    s.other_alignment_seconds = a.seconds;
+    s.other_alignment_seconds += a.seconds;
     return;
   }
-  s.other_alignment_seconds = s.alignment.seconds;
+  s.other_alignment_seconds += s.alignment.seconds;
   s.reanchor_yaw = geometry::yaw_of(geometry::relative(from_chain, found));
   s.alignment = std::move(a);
   s.aligned = s.reanchored = true;

@@ -107,7 +107,7 @@ struct OdometryStep {
   bool reanchored = false;                       // aligned to the anchor before a fallback (reanchor_stops)
   double reanchor_yaw = 0;                       // rad the anchor's result turned the chain's
   std::string reanchor_failure;                  // why the anchor's alignment was not used (tried and refused)
-  double other_alignment_seconds = 0;            // of the alignment not kept in `alignment` (chain or anchor)
+  double other_alignment_seconds = 0;            // the anchor's overlap check and the alignment not kept in `alignment`
   std::string fallback;                          // why odometry was used instead (empty: aligned or first)
   Alignment alignment;
   size_t points = 0, ground_points = 0, aligned_points = 0;
