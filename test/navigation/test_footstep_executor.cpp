@@ -511,10 +511,17 @@ TEST(FootstepExecutor, FailsWithTheReason) {
     Harness h;
     h.handle(h.executor.on_goal(goal_at(0.4)));
     h.run(6.0);
+    h.reject = [](const nav::FootstepCommandOut&) { return true; };   // the controller refuses every chunk
     h.handle(h.executor.on_plan(h.requests.at(0).id, straight_plan(5)));
-    h.handle(h.executor.on_walk_status(h.commands.at(0).id, nav::FootstepExecutor::Walk::rejected, 0, "step 0: too long"));
-    EXPECT_EQ(h.executor.status().state, nav::NavState::failed);
-    EXPECT_NE(h.executor.status().reason.find("too long"), std::string::npos);
+    h.run(0.01);
+    EXPECT_NE(h.executor.status().state, nav::NavState::failed) << "a first rejection is planned again";
+    h.run(6.0);
+    ASSERT_EQ(h.requests.size(), 2u) << "a new plan after the views";
+    h.handle(h.executor.on_plan(h.requests.at(1).id, straight_plan(5)));
+    h.run(0.01);
+    EXPECT_EQ(h.commands.size(), 2u);
+    EXPECT_EQ(h.executor.status().state, nav::NavState::failed) << "the second in a row fails the goal";
+    EXPECT_NE(h.executor.status().reason.find("not reachable"), std::string::npos) << h.executor.status().reason;
   }
   {
     Harness h;

@@ -50,6 +50,7 @@ std::string validate(const FootstepExecutorOptions& o) {
   if (!(o.raised_head_pitch >= -38.5 * M_PI / 180 && o.raised_head_pitch <= o.head_pitch))
     return "raised_head_pitch must be within the head's range (>= -38.5 deg) and not below head_pitch";
   if (!(o.raise_above > 0) || !(o.raise_reach >= 0)) return "raise_above must be positive and raise_reach >= 0";
+  if (o.max_rejections < 1) return "max_rejections must be at least 1";
   if (!(o.max_travel_look_yaw >= 0 && o.max_travel_look_yaw + o.view_yaw < 2.0))
     return "max_travel_look_yaw + view_yaw must stay within the head's yaw range (2.0 rad)";
   if (!(o.travel_look_distance > 0) || !(o.sideways_bearing > 0)) return "travel_look_distance and sideways_bearing must be positive";
@@ -446,8 +447,18 @@ ExecutorOutput FootstepExecutor::on_walk_status(uint32_t command_id, Walk state,
                         " (" + reason + "): the planned relative step instead");
     return send_chunk(std::move(out), true);
   }
+  const bool from_t = chunk_begin_ > 0 && plan_[chunk_begin_ - 1].action == StepAction::t_step;
+  if (state == Walk::rejected && !from_t && ++rejections_ < options_.max_rejections) {
+    // The controller found the chunk beyond the legs' reach from the state it is in (clutter_bar
+    // seed 1 in CI: the planar step right after a step-over, "not reachable by the legs at 0% of
+    // the motion, sole off by 7.2 cm"). Nothing moved: look again and plan from the feet.
+    next_ = chunk_begin_;
+    invalidated_ = "the walking controller rejected the steps (" + reason + ")";
+    return start_looking(ExecutorOutput{});
+  }
   if (state == Walk::rejected) return fail("footsteps rejected by the walking controller: " + reason);
   if (state != Walk::done || steps_done < chunk_steps_) return {};
+  rejections_ = 0;
   return start_looking(ExecutorOutput{});
 }
 

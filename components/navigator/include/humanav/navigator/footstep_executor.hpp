@@ -102,6 +102,9 @@ struct FootstepExecutorOptions {
   double together_tolerance = 0.015;             // m: feet this close to side by side need no squaring up
   double together_yaw_tolerance = 5.0 * M_PI / 180;
   int max_plan_failures = 3;                     // consecutive empty plans: the goal fails
+  // Consecutive chunks the walking controller rejects before the goal fails; the ones before
+  // are planned again from the feet (1: the first rejection fails, as before 25 Dec).
+  int max_rejections = 2;
   robot::NaoStepLimits limits;
 };
 
@@ -200,6 +203,7 @@ class FootstepExecutor {
   double look_yaw_ = 0;                // centre of the current views
   double look_pitch_ = 0;              // head pitch of the current views
   bool raised_last_ = false;           // the last stop's views were raised
+  int rejections_ = 0;                 // consecutive chunks the walking controller rejected
   std::optional<Feet> feet_;
   std::shared_ptr<const grid::HeightGrid> map_;
   int64_t map_ns_ = -1, measurement_ns_ = -1;
