@@ -524,6 +524,20 @@ TEST(FootstepExecutor, FailsWithTheReason) {
     EXPECT_NE(h.executor.status().reason.find("not reachable"), std::string::npos) << h.executor.status().reason;
   }
   {
+    // The count is per goal: a rejection left over from the last goal does not fail the next one.
+    Harness h;
+    h.reject = [](const nav::FootstepCommandOut&) { return true; };
+    h.handle(h.executor.on_goal(goal_at(0.4)));
+    h.run(6.0);
+    h.handle(h.executor.on_plan(h.requests.at(0).id, straight_plan(5)));
+    h.run(0.01);
+    h.handle(h.executor.on_goal(goal_at(0.3)));
+    h.run(6.0);
+    h.handle(h.executor.on_plan(h.requests.back().id, straight_plan(4)));
+    h.run(0.01);
+    EXPECT_NE(h.executor.status().state, nav::NavState::failed) << "the new goal's first rejection is planned again";
+  }
+  {
     Harness h;
     h.measure = false;   // depth_odometry never answers: the executor goes on after the timeout, and says so
     h.handle(h.executor.on_goal(goal_at(0.4)));

@@ -89,7 +89,7 @@ ExecutorOutput FootstepExecutor::on_goal(const GoalSpec& goal, const std::string
   have_plan_ = false;
   plan_.clear();
   next_ = 0;
-  plan_failures_ = unusable_plans_ = 0;
+  plan_failures_ = unusable_plans_ = rejections_ = 0;
   unanswered_since_ns_ = -1;
   invalidated_.clear();
   if (!invalid.empty()) return fail("goal refused: " + invalid);
