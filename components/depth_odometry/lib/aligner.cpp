@@ -209,20 +209,33 @@ PreparedCloud Aligner::prepare(const Cloud& cloud, double floor_height) const {
   return p;
 }
 
-void Aligner::measure_overlap(const pcl::PointCloud<pcl::PointXYZ>& aligned, Alignment& a) const {
-  const auto tree = impl_->gicp.getSearchMethodTarget();
+namespace {
+
+/// The points of `cloud` whose nearest neighbour in `tree` lies within `distance`: their count
+/// and the sum of their squared distances.
+struct Near {
+  size_t count = 0;
+  double squared_sum = 0;
+};
+template <class Tree>
+Near near_points(const Tree& tree, const pcl::PointCloud<pcl::PointXYZ>& cloud, double distance) {
   pcl::Indices index(1);
   std::vector<float> squared(1);
-  size_t inliers = 0;
-  double sum = 0;
-  const double limit = options_.inlier_distance * options_.inlier_distance;
-  for (const auto& p : aligned) {
-    if (tree->nearestKSearch(p, 1, index, squared) < 1 || squared[0] > limit) continue;
-    ++inliers;
-    sum += squared[0];
+  Near n;
+  for (const auto& p : cloud) {
+    if (tree.nearestKSearch(p, 1, index, squared) < 1 || squared[0] > distance * distance) continue;
+    ++n.count;
+    n.squared_sum += squared[0];
   }
-  a.overlap = aligned.empty() ? 0 : static_cast<double>(inliers) / static_cast<double>(aligned.size());
-  a.inlier_rms = inliers ? std::sqrt(sum / static_cast<double>(inliers)) : INFINITY;
+  return n;
+}
+
+}  // namespace
+
+void Aligner::measure_overlap(const pcl::PointCloud<pcl::PointXYZ>& aligned, Alignment& a) const {
+  const Near n = near_points(*impl_->gicp.getSearchMethodTarget(), aligned, options_.inlier_distance);
+  a.overlap = aligned.empty() ? 0 : static_cast<double>(n.count) / static_cast<double>(aligned.size());
+  a.inlier_rms = n.count ? std::sqrt(n.squared_sum / static_cast<double>(n.count)) : INFINITY;
 }
 
 double Aligner::overlap_at(const PreparedCloud& source, const PreparedCloud& target, const geometry::Pose3& pose, double distance) {
@@ -231,11 +244,7 @@ double Aligner::overlap_at(const PreparedCloud& source, const PreparedCloud& tar
   tree.setInputCloud(target.points);
   Cloud moved;
   pcl::transformPointCloud(*source.points, moved, Eigen::Affine3f(pose.matrix().cast<float>()));
-  pcl::Indices index(1);
-  std::vector<float> squared(1);
-  size_t near = 0;
-  for (const auto& p : moved) near += tree.nearestKSearch(p, 1, index, squared) == 1 && squared[0] <= distance * distance;
-  return static_cast<double>(near) / static_cast<double>(moved.size());
+  return static_cast<double>(near_points(tree, moved, distance).count) / static_cast<double>(moved.size());
 }
 
 /// The information of the point-to-plane problem at the solution, H = sum J^T J with
