@@ -105,7 +105,8 @@ TEST_F(Walking, AStepOverFollowsATStepSentAloneAfterTheRobotCameToRest) {
   // settle after the T kept the T's crouch: standing up in the T posture stretched the stance hip
   // to its limit, and the exact robot's step-over was "not reachable at 0 % of the motion".
   WalkingEngine e(exact, scene, exact_params());
-  ASSERT_TRUE(e.command(command_of({step(Foot::left, 0.05, 0.11, M_PI / 2, FootstepAction::t_step)})).accepted);
+  const auto t_step = e.command(command_of({step(Foot::left, 0.05, 0.11, M_PI / 2, FootstepAction::t_step)}));
+  ASSERT_TRUE(t_step.accepted) << t_step.reason;
   run_until_still(e);
   const double torso_z = e.torso_pose().translation().z();
   const auto result = e.command(command_of({step(Foot::right, -0.11, -0.22, -M_PI / 2, FootstepAction::over),
@@ -117,6 +118,29 @@ TEST_F(Walking, AStepOverFollowsATStepSentAloneAfterTheRobotCameToRest) {
   EXPECT_FALSE(e.fallen());
   EXPECT_LT(e.max_ik_error(), 0.003);   // standing up in the T: 15 mm
   EXPECT_GT(e.torso_pose().translation().z(), torso_z + 0.02);   // up again after the special action
+}
+
+TEST_F(Walking, AStepSentDuringTheStepOverIsCheckedFromTheJointsWhereTheStepOverEnds) {
+  // The navigator sends the next chunk while the trail foot is still over the bar. The check
+  // started the leg IK from the joints of that moment, knee raised: every next step was "not
+  // reachable at 0 % of the motion (sole off by 2.2 / 7.4 cm)" (clutter_bar CI runs of 25 Dec).
+  for (double into_trail : {2.0, 3.0, 3.8}) {
+    WalkingEngine e(exact, scene, exact_params());
+    ASSERT_TRUE(e.command(command_of({step(Foot::right, 0.03, -0.125, -M_PI / 2, FootstepAction::t_step)})).accepted);
+    run_until_still(e);
+    ASSERT_TRUE(e.command(command_of({step(Foot::left, -0.11, 0.22, M_PI / 2, FootstepAction::over),
+                                      step(Foot::right, 0.02, -0.095, 0, FootstepAction::over)},
+                                     2))
+                    .accepted);
+    run_for(e, e.params().gait.over.duration + into_trail);
+    ASSERT_TRUE(e.walking());
+    const auto next = e.command(command_of({step(Foot::left, 0.04, 0.13, 0.19), step(Foot::right, 0.04, -0.12, 0)}, 3));
+    ASSERT_TRUE(next.accepted) << into_trail << " s into the trail step: " << next.reason;
+    run_until_still(e);
+    EXPECT_FALSE(e.fallen());
+    EXPECT_EQ(e.status().steps_done, 3u);   // the trail step and the two
+    EXPECT_LT(e.max_ik_error(), 0.003);
+  }
 }
 
 TEST_F(Walking, RejectsJointTargetsOutsideTheLimitsNamingTheJoint) {

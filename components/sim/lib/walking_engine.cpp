@@ -174,9 +174,17 @@ std::optional<std::string> WalkingEngine::walking_blocked() const {
 WalkingEngine::PlanContext WalkingEngine::plan_context(bool replace_queue) const {
   PlanContext c;
   c.q = q_cmd_;
+  c.torso_correction = torso_correction_;
   c.state = gait_;
   c.previous = last_action_;
   if (gait_from_joints_) c.state = joints_gait_state();
+  if (phase_) {
+    // The leg IK starts from the joints at the end of the motion in progress: from a knee raised
+    // over the bar, the solver alone stopped 2-7 cm short of the step after a step-over
+    // (Walking.AStepSentDuringTheStepOverIsCheckedFromTheJointsWhereTheStepOverEnds).
+    const double from = to_s(phase_elapsed_ns_);
+    check_reachable(c, *phase_, from, ticks_until(phase_->duration - from));
+  }
   if (phase_ && phase_->kind == GaitPhase::Kind::step) {
     c.state = state_after(*phase_, phase_->swing_end);
     c.previous = phase_->step.action;
@@ -187,17 +195,24 @@ WalkingEngine::PlanContext WalkingEngine::plan_context(bool replace_queue) const
   if (!replace_queue)
     for (const auto& step : queue_) {
       GaitState s = step.swing_foot == c.state.stance ? with_stance_switched(c.state) : c.state;
-      c.state = state_after(plan_step(s, step, false, false, params_.gait), landing_pose(step));
+      const GaitPhase queued = plan_step(s, step, false, false, params_.gait);
+      check_reachable(c, queued, 0, ticks_until(queued.duration));   // validated when queued: carries the joints
+      c.state = state_after(queued, landing_pose(step));
       c.previous = step.action;
       c.next_swing = other_foot(step.swing_foot);
     }
   return c;
 }
 
-std::optional<std::string> WalkingEngine::check_reachable(PlanContext& context, const GaitPhase& phase) const {
-  const int n = std::max(2, params_.reach_samples_per_step);
+int WalkingEngine::ticks_until(double seconds) const {
+  return static_cast<int>(std::ceil(seconds / to_s(tick_ns_)));
+}
+
+std::optional<std::string> WalkingEngine::check_reachable(PlanContext& context, const GaitPhase& phase,
+                                                         double from, int samples) const {
+  const int n = std::max(2, samples);
   for (int i = 0; i <= n; ++i) {
-    const GaitSample s = sample_phase(phase, phase.duration * i / n, params_.gait);
+    const GaitSample s = sample_phase(phase, from + (phase.duration - from) * i / n, params_.gait);
     auto r = solve_legs(phase.stance, s, context.q, context.torso_correction);
     if (r.position_error > params_.reach_position_tolerance || r.rotation_error > params_.reach_rotation_tolerance)
       return "not reachable by the legs at " + std::to_string(100 * i / n) + "% of the motion (sole off by " +
@@ -215,7 +230,7 @@ std::optional<std::string> WalkingEngine::check_and_clip(PlanContext& context, R
   step = *clipped;
   const GaitState start = step.swing_foot == context.state.stance ? with_stance_switched(context.state) : context.state;
   const GaitPhase phase = plan_step(start, step, false, false, params_.gait);
-  if (auto unreachable = check_reachable(context, phase))
+  if (auto unreachable = check_reachable(context, phase, 0, params_.reach_samples_per_step))
     return std::string(step_action_name(step.action)) + " step " + *unreachable;
   context.state = state_after(phase, phase.swing_end);
   context.previous = step.action;
@@ -314,6 +329,7 @@ CommandResult WalkingEngine::command(const JointTrajectory& t) {
 
 void WalkingEngine::step(int64_t dt_ns) {
   now_ns_ += dt_ns;
+  if (dt_ns > 0) tick_ns_ = dt_ns;
   world_.update(time());
   if (!fallen_) {
     advance_trajectory();

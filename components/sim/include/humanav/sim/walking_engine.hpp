@@ -48,8 +48,8 @@ struct WalkingParams {
   bool check_collisions = true;          // whole-body FCL checks every tick (off: faster drift statistics)
   double reach_position_tolerance = 1e-3;  // IK residual beyond which a planned motion is unreachable (m)
   double reach_rotation_tolerance = 0.01;  // (rad)
-  double stance_blend_duration = 0.2;    // s over which the body settles onto a new stance foot
   int reach_samples_per_step = 12;       // IK checks per step when validating a command
+  double stance_blend_duration = 0.2;    // s over which the body settles onto a new stance foot
 };
 
 /// The walking posture of the arms and head (NAOqi-like), servo commands per joint name.
@@ -132,7 +132,11 @@ class WalkingEngine {
   std::optional<std::string> walking_blocked() const;
   PlanContext plan_context(bool replace_queue) const;
   std::optional<std::string> check_and_clip(PlanContext& context, RelativeFootstep& step) const;
-  std::optional<std::string> check_reachable(PlanContext& context, const GaitPhase& phase) const;
+  /// Follows `phase` from time `from` to its end in `samples` leg IK solves, carrying context.q
+  /// along; says where a sample is out of reach.
+  std::optional<std::string> check_reachable(PlanContext& context, const GaitPhase& phase, double from,
+                                             int samples) const;
+  int ticks_until(double seconds) const;   // control ticks (the rate step() is called at)
 
   // walking (controller)
   void advance_walk(int64_t dt_ns);
@@ -185,6 +189,7 @@ class WalkingEngine {
   Pose3 fixed_torso_ = Pose3::Identity();
 
   int64_t now_ns_ = 0;
+  int64_t tick_ns_ = 10'000'000;   // last step() period: the IK rate of the controller
   robot::JointVector<double> q_cmd_, q_true_, q_hold_;   // q_hold_: last commanded posture of every joint
   std::vector<bool> in_trajectory_;
 
