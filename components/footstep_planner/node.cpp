@@ -34,6 +34,10 @@ namespace msg = humanav::msg;
 namespace fsp = humanav::footstep_planner;
 namespace topics = humanav::topics;
 using humanav::geometry::Pose2;
+using humanav::robot::Foot;
+namespace robot = humanav::robot;
+
+constexpr double kTogetherYawTolerance = 5.0 * M_PI / 180;
 
 fsp::PlannerOptions read_options(humanav::runtime::Params& p) {
   fsp::PlannerOptions o;
@@ -62,6 +66,8 @@ struct FootstepNode {
                                           "which pose estimate the plans start from")),
         options(read_options(c.params())),
         ihm_cache(c.params().get("ihm_cache", fsp::default_ihm_cache_path(), "IHM cache file (empty: none)")),
+        together_tolerance(c.params().get_in_range("together_tolerance", 0.015, 0.0, 0.05,
+                                                   "m (and 5 deg) from side by side within which the plan may swing either foot first")),
         max_start_shift(c.params().get_in_range("max_start_shift", 0.03, 0.0, 0.1,
                                                 "m a refused stance may move to where the map lets the robot stand (the pose error)")),
         median_radius(c.params().get_in_range("median_radius", 2, 0, 5,
@@ -187,7 +193,8 @@ struct FootstepNode {
   }
 
   /// The robot's centre for planning: beside the corrected stance sole (thesis 5.3.1: plans start
-  /// from the stance foot; the executor squares the other foot up beside it before it asks).
+  /// from the stance foot). Feet side by side may swing either first; feet apart start from the
+  /// stance sole, the other foot swinging first from where it stands (no unplanned squaring step).
   void update_start() {
     const auto sole = feet.sole_in_map(feet.stance(), poses);
     if (!sole) return;
@@ -196,6 +203,17 @@ struct FootstepNode {
     standing.stance = feet.stance();
     pose = fsp::FootstepPlanner::centre_of(standing);
     stance_z = sole->translation().z();
+    start_stance.reset();
+    const Foot other = robot::other_foot(feet.stance());
+    const auto other_sole = feet.sole_in_map(other, poses);
+    if (!other_sole) return;
+    const Pose2 at = humanav::geometry::to_pose2(*other_sole);
+    const Pose2 beside = fsp::FootstepPlanner::standing_soles(*pose)[other == Foot::right ? 0 : 1];
+    if (std::hypot(at.x - beside.x, at.y - beside.y) <= together_tolerance &&
+        std::abs(humanav::geometry::normalize_angle(at.theta - beside.theta)) <= kTogetherYawTolerance)
+      return;
+    start_stance = feet.stance();
+    start_context = fsp::context_of_feet(standing.sole, at, together_tolerance, kTogetherYawTolerance);
   }
 
   void replan(const char* trigger) {
@@ -235,7 +253,11 @@ struct FootstepNode {
         start = shifted->centre;
       }
     }
-    plan = planner->plan(map, start, *goal);
+    if (start_stance)
+      component.log().info("goal {}: the feet stand apart: planning from the {} sole, the {} foot swinging first ({})", goal_id,
+                           robot::foot_name(*start_stance), robot::foot_name(robot::other_foot(*start_stance)),
+                           fsp::context_name(start_context));
+    plan = planner->plan(map, start, *goal, start_stance, start_context);
     if (!plan->ok()) {
       const std::string why = std::string(fsp::status_name(plan->status)) + ": " + plan->reason;
       write_down_failure(map, start, why);
@@ -301,6 +323,7 @@ struct FootstepNode {
   std::string pose_source;
   fsp::PlannerOptions options;
   std::string ihm_cache;
+  double together_tolerance = 0.015;
   double max_start_shift = 0.03;
   int median_radius = 2;
   std::string failure_dump_dir;
@@ -312,6 +335,8 @@ struct FootstepNode {
   std::optional<fsp::TerrainMap> terrain;
   std::optional<Pose2> pose, goal;
   std::optional<double> stance_z;   // the corrected stance sole's height (pose_source: depth_odometry)
+  std::optional<Foot> start_stance;   // feet apart: the plan starts from this stance sole
+  fsp::Context start_context = fsp::Context::together;   // and the other foot swings first from here
   struct StandingFeet {
     Pose2 centre;
     double z;

@@ -357,6 +357,35 @@ TEST(Planner, UnknownCellsAreFree) {
   EXPECT_FALSE(uses(r, ActionKind::t_step));
 }
 
+TEST(Planner, FeetApartStartFromTheStanceSoleWithTheOtherFootSwingingFirst) {
+  // The navigator no longer squares the feet up (an unchecked step): the plan starts from them.
+  const Pose2 stance{0.3, 0.45, 0};   // right sole; the left one 6 cm behind its standing place
+  const Pose2 behind{0.24, 0.45 + kStandingSeparation, 0}, ahead{0.36, 0.45 + kStandingSeparation, 0};
+  EXPECT_EQ(context_of_feet(stance, behind, 0.015, 0.087), Context::forward);
+  EXPECT_EQ(context_of_feet(stance, ahead, 0.015, 0.087), Context::backward);
+  EXPECT_EQ(context_of_feet(stance, {0.305, 0.59, 0.03}, 0.015, 0.087), Context::together);   // a side step apart
+  EXPECT_EQ(context_of_feet(stance, {0.33, 0.575, M_PI / 2}, 0.015, 0.087), Context::t_posture);
+  TerrainMap map = TerrainMap::flat(1.4, 1.0, 0.004);
+  PlannerOptions quick;
+  quick.time_limit = 0.5;   // the first solution is enough here
+  const FootstepPlanner planner(ActionSet::nao(), ihms(), quick);
+  const Pose2 centre = centre_beside(stance, Foot::right);
+  for (Context c : {Context::forward, Context::backward}) {
+    const auto r = planner.plan(map, centre, {1.1, 0.5, 0}, Foot::right, c);
+    ASSERT_TRUE(r.ok()) << r.reason;
+    ASSERT_EQ(r.start_states.size(), 1u);
+    EXPECT_EQ(r.start_states[0].stance, Foot::right);
+    EXPECT_EQ(r.start_states[0].context, c);
+    EXPECT_NEAR(r.start_states[0].sole.x, stance.x, 1e-9);
+    EXPECT_NEAR(r.start_states[0].sole.y, stance.y, 1e-9);
+    ASSERT_FALSE(r.steps().empty());
+    EXPECT_EQ(r.steps().front().foot, Foot::left);
+  }
+  const auto together = planner.plan(map, centre, {1.1, 0.5, 0});
+  ASSERT_TRUE(together.ok()) << together.reason;
+  EXPECT_EQ(together.start_states.size(), 2u) << "side by side, either foot may swing first";
+}
+
 TEST(Planner, AFewScatteredCellsOfAFarViewCountAsUnknown) {
   // Beyond x = 0.7 the map knows one cell in 20, each 1-2 cm below the floor (a far view over a
   // drop): judged cell by cell the goal has 1 cm of relief and is refused.

@@ -1,6 +1,6 @@
 // FootstepExecutor (thesis 5.5) against a scripted robot: views before planning, chunks of two
 // steps (a T-step alone, a special action after a stop), slip correction of each chunk's first step, replanning on invalidation and deviation,
-// squaring up, the views turned toward unknown terrain, failures with reasons.
+// replanning from the feet as they stand, the views turned toward unknown terrain, failures with reasons.
 #include <humanav/navigator/footstep_executor.hpp>
 
 #include <gtest/gtest.h>
@@ -223,7 +223,7 @@ TEST(FootstepExecutor, AimsEachChunkFromTheMeasuredStanceSole) {
   EXPECT_EQ(h.executor.status().replans, 0u);
 }
 
-TEST(FootstepExecutor, ReplansFromFeetSideBySideWhenThePlanIsInvalidated) {
+TEST(FootstepExecutor, ReplansFromTheFeetAsTheyStandWhenThePlanIsInvalidated) {
   Harness h;
   h.handle(h.executor.on_goal(goal_at(0.48)));
   h.run(6.0);
@@ -234,12 +234,10 @@ TEST(FootstepExecutor, ReplansFromFeetSideBySideWhenThePlanIsInvalidated) {
   // The planner reports that a heightmap update invalidates the plan (an empty answer).
   h.handle(h.executor.on_plan(first, {}, "", false));
   h.run(8.0);
-  ASSERT_GE(h.commands.size(), 2u);
-  // After two steps the feet stand 8 cm apart: one sideways step squares them up first.
-  ASSERT_EQ(h.commands[1].steps.size(), 1u);
-  EXPECT_NEAR(h.commands[1].steps[0].displacement.x, 0, 1e-12);
-  EXPECT_NEAR(std::abs(h.commands[1].steps[0].displacement.y), 0.095, 1e-12);
-  ASSERT_EQ(h.requests.size(), 2u) << "then it asks again";
+  // After two steps the feet stand 8 cm apart. No squaring step (nothing checks its swept
+  // volume): the planner plans from the feet as they stand.
+  EXPECT_EQ(h.commands.size(), 1u);
+  ASSERT_EQ(h.requests.size(), 2u) << "it asks again";
   EXPECT_EQ(h.executor.status().replans, 1u);
   EXPECT_EQ(h.executor.status().state, nav::NavState::replanning);
 }

@@ -55,6 +55,14 @@ Context context_after_landing(const Pose2& landing) {
 
 }  // namespace
 
+Context context_of_feet(const Pose2& stance_sole, const Pose2& other_sole, double tolerance, double yaw_tolerance) {
+  // The step that set the stance foot down, as the action set describes steps: from the other foot.
+  const Pose2 landing = geometry::relative(other_sole, stance_sole);
+  if (std::abs(landing.theta) > 0.5 + yaw_tolerance) return Context::t_posture;
+  if (std::abs(landing.x) <= tolerance && std::abs(landing.theta) <= yaw_tolerance) return Context::together;
+  return landing.x >= 0 ? Context::forward : Context::backward;
+}
+
 Context ActionSet::context_after(const Action& a) {
   switch (a.kind) {
     case ActionKind::planar: return context_after_landing(a.step);

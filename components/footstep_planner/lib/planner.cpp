@@ -445,7 +445,8 @@ struct Workspace {
 
 }  // namespace
 
-PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, const Pose2& goal) const {
+PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, const Pose2& goal,
+                                 std::optional<Foot> start_stance, Context start_context) const {
   // Wall time (the node's deadline), or the thread's CPU time for benchmarks on a shared machine.
   const auto cpu_now = process::thread_cpu_seconds;
   const bool cpu = options_.cpu_time_limit;
@@ -512,8 +513,10 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
   std::vector<Node>& nodes = workspace.nodes;
   StateIndex& index = workspace.index;
   for (Foot f : {Foot::right, Foot::left}) {
+    if (start_stance && f != *start_stance) continue;   // feet apart: the other foot swings first
     Node n;
-    n.state = {geometry::compose(start, {0, f == Foot::right ? -kHalfSeparation : kHalfSeparation, 0}), f, Context::together, start_z};
+    n.state = {geometry::compose(start, {0, f == Foot::right ? -kHalfSeparation : kHalfSeparation, 0}), f,
+               start_stance ? start_context : Context::together, start_z};
     n.grid = on_grid(n.state, tables.cell, tables.step, tables.bins, n.ix, n.iy, n.bin);
     n.g = 0;
     n.h = h_of(n);

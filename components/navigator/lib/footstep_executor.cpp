@@ -44,7 +44,7 @@ std::string validate(const FootstepExecutorOptions& o) {
   if (!(o.max_look_yaw >= 0 && o.max_look_yaw + o.view_yaw < 2.0)) return "max_look_yaw + view_yaw must stay within the head's yaw range (2.0 rad)";
   for (double t : {o.settle_s, o.turn_s, o.hold_s, o.sweep_s, o.return_s, o.update_timeout_s, o.plan_timeout_s, o.plan_retry_s, o.walk_timeout_s})
     if (!(t > 0)) return "times must be positive";
-  if (!(o.max_deviation > 0 && o.max_special_deviation > 0 && o.together_tolerance > 0)) return "tolerances must be positive";
+  if (!(o.max_deviation > 0 && o.max_special_deviation > 0)) return "tolerances must be positive";
   if (!(o.separation > 0.08 && o.separation < 0.2)) return "separation must be in (0.08, 0.2) m";
   if (o.max_plan_failures < 1) return "max_plan_failures must be >= 1";
   if (!(o.raised_head_pitch >= -38.5 * M_PI / 180 && o.raised_head_pitch <= o.head_pitch))
@@ -93,10 +93,8 @@ ExecutorOutput FootstepExecutor::on_goal(const GoalSpec& goal, const std::string
   unanswered_since_ns_ = -1;
   invalidated_.clear();
   if (!invalid.empty()) return fail("goal refused: " + invalid);
-  if (phase_ == Phase::walking) {   // the running chunk finishes first; then the new goal is planned
-    squaring_ = false;
+  if (phase_ == Phase::walking)   // the running chunk finishes first; then the new goal is planned
     return set_state(NavState::planning, "finishing the current steps");
-  }
   return start_looking(set_state(NavState::planning, "looking at the terrain"));
 }
 
@@ -230,15 +228,6 @@ bool FootstepExecutor::at_goal() const {
          (goal_.yaw_tolerance >= M_PI || std::abs(geometry::normalize_angle(c.theta - goal_.pose.theta)) <= goal_.yaw_tolerance);
 }
 
-bool FootstepExecutor::feet_together() const {
-  if (!feet_) return false;
-  const Foot stance = feet_->stance, other = robot::other_foot(stance);
-  const Pose2 rel = geometry::relative(feet_->sole(stance), feet_->sole(other));
-  const double side = other == Foot::left ? 1 : -1;
-  return std::abs(rel.x) <= options_.together_tolerance && std::abs(side * rel.y - options_.separation) <= options_.together_tolerance &&
-         std::abs(rel.theta) <= options_.together_yaw_tolerance;
-}
-
 /// Why the rest of the plan cannot be executed from where the feet are (nullopt: it can).
 std::optional<std::string> FootstepExecutor::why_replan() const {
   if (!have_plan_) return std::string("no plan yet");
@@ -270,10 +259,6 @@ std::optional<std::string> FootstepExecutor::why_replan() const {
 
 ExecutorOutput FootstepExecutor::decide(ExecutorOutput out) {
   if (!feet_) return fail("the feet's poses are unknown (no odometry)", std::move(out));
-  if (squaring_) {
-    squaring_ = false;
-    return request_plan(std::move(out));
-  }
   if (at_goal()) {
     phase_ = Phase::done;
     out.head = head(0, options_.return_s);
@@ -291,7 +276,8 @@ ExecutorOutput FootstepExecutor::decide(ExecutorOutput out) {
   }
   have_plan_ = false;
   invalidated_.clear();
-  if (!feet_together()) return square_up(std::move(out));
+  // Feet apart are no reason for a squaring step: the planner plans from them as they stand
+  // (a squaring step was checked by nobody; in the passage its arm swing touched the wall).
   return request_plan(std::move(out));
 }
 
@@ -303,24 +289,6 @@ ExecutorOutput FootstepExecutor::request_plan(ExecutorOutput out) {
   if (unanswered_since_ns_ < 0) unanswered_since_ns_ = now_ns_;
   out.request = PlanRequest{pending_request_, goal_.pose, goal_.position_tolerance, goal_.yaw_tolerance};
   return set_state(status_.replans > 0 ? NavState::replanning : NavState::planning, "waiting for the footstep plan", std::move(out));
-}
-
-/// One sideways step that sets the other foot beside the stance foot, so that a new plan starts
-/// from the feet side by side (the footstep planner's start state, 5.3.1).
-ExecutorOutput FootstepExecutor::square_up(ExecutorOutput out) {
-  const Foot swing = robot::other_foot(feet_->stance);
-  FootstepOut step;
-  step.swing = swing;
-  step.displacement = {0, swing == Foot::left ? options_.separation : -options_.separation, 0};
-  chunk_id_ = ++command_id_;
-  chunk_steps_ = 1;
-  out.footsteps = FootstepCommandOut{chunk_id_, {step}};
-  out.notes.push_back(std::string("squaring up: the ") + robot::foot_name(swing) + " foot beside the " +
-                      robot::foot_name(feet_->stance) + " one before planning");
-  squaring_ = true;
-  phase_ = Phase::walking;
-  phase_since_ns_ = now_ns_;
-  return set_state(NavState::replanning, "squaring up before planning", std::move(out));
 }
 
 ExecutorOutput FootstepExecutor::send_chunk(ExecutorOutput out, bool as_planned) {

@@ -107,8 +107,12 @@ class FootstepPlanner {
  public:
   FootstepPlanner(ActionSet actions, const IhmSet& ihms, PlannerOptions options = {});
 
-  /// Plans from the robot standing with its centre at `start` to `goal` (map frame).
-  PlanResult plan(const TerrainMap& map, const Pose2& start, const Pose2& goal) const;
+  /// Plans from the robot standing with its centre at `start` to `goal` (map frame). With the
+  /// feet side by side either foot may swing first (two start states); with `start_stance` the
+  /// plan starts from that stance sole (beside which `start` is the centre), the other foot
+  /// swinging first from where `start_context` says (context_of_feet).
+  PlanResult plan(const TerrainMap& map, const Pose2& start, const Pose2& goal,
+                  std::optional<Foot> start_stance = std::nullopt, Context start_context = Context::together) const;
 
   /// Why the plan is no longer executable on `map` (nullopt: still valid). A changed map
   /// invalidates the plan only when one of its transitions fails the checks.

@@ -3,8 +3,8 @@
 // mode. For a goal it
 //   1. stands, looks left and right (head yaw +-17 deg, camera 50 deg down) so that
 //      depth_odometry and the heightmap get a combined cloud (5.5), and waits for both updates;
-//   2. asks the footstep planner for a plan from where the feet are (feet side by side: it first
-//      squares up with one sideways step when they are not);
+//   2. asks the footstep planner for a plan from where the feet are (the planner starts from the
+//      stance sole with the other foot where it stands);
 //   3. executes the plan with the walking engine, two footsteps at a time (a T-step with its
 //      step-over / onto / down is one chunk), each chunk's first step aimed from the measured
 //      stance sole at the planned landing so that slip does not accumulate;
@@ -99,8 +99,6 @@ struct FootstepExecutorOptions {
   double max_special_deviation_yaw = 4.0 * M_PI / 180;
   double max_limit_clamp = 0.01;                 // m (and 2x as rad) a corrected special step / first step may be pulled into the limits
   double separation = 0.095;                     // m between standing soles (nao.md)
-  double together_tolerance = 0.015;             // m: feet this close to side by side need no squaring up
-  double together_yaw_tolerance = 5.0 * M_PI / 180;
   int max_plan_failures = 3;                     // consecutive empty plans: the goal fails
   // Consecutive chunks the walking controller rejects before the goal fails; the ones before
   // are planned again from the feet (1: the first rejection fails, as before 25 Dec).
@@ -180,12 +178,10 @@ class FootstepExecutor {
   /// as_planned: a special action's lead as planned relative to the T stance, not re-aimed
   /// from the measured one (after the controller rejected the re-aimed lead).
   ExecutorOutput send_chunk(ExecutorOutput out, bool as_planned = false);
-  ExecutorOutput square_up(ExecutorOutput out);
   ExecutorOutput fail(const std::string& why, ExecutorOutput out = {});
   std::optional<std::string> why_replan() const;
   /// The last executed step was a T-step: only its special action can follow (5.4).
   bool in_t_posture() const { return next_ > 0 && plan_[next_ - 1].action == StepAction::t_step; }
-  bool feet_together() const;
   bool at_goal() const;
   double look_centre() const;
   size_t look_ahead_end() const;   // needs feet_
@@ -217,7 +213,6 @@ class FootstepExecutor {
   bool chunk_reaimed_ = false;         // the running chunk is a special action re-aimed from the measured stance
   int plan_failures_ = 0;
   int unusable_plans_ = 0;   // consecutive fresh plans whose first step the feet cannot make
-  bool squaring_ = false;
 };
 
 }  // namespace humanav::navigator
