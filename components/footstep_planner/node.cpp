@@ -37,8 +37,6 @@ using humanav::geometry::Pose2;
 using humanav::robot::Foot;
 namespace robot = humanav::robot;
 
-constexpr double kTogetherYawTolerance = 5.0 * M_PI / 180;
-
 fsp::PlannerOptions read_options(humanav::runtime::Params& p) {
   fsp::PlannerOptions o;
   o.time_limit = p.get_in_range("time_limit", 2.0, 0.05, 60.0, "s per plan (ARA* improves until then)");
@@ -66,8 +64,6 @@ struct FootstepNode {
                                           "which pose estimate the plans start from")),
         options(read_options(c.params())),
         ihm_cache(c.params().get("ihm_cache", fsp::default_ihm_cache_path(), "IHM cache file (empty: none)")),
-        together_tolerance(c.params().get_in_range("together_tolerance", 0.015, 0.0, 0.05,
-                                                   "m (and 5 deg) from side by side within which the plan may swing either foot first")),
         max_start_shift(c.params().get_in_range("max_start_shift", 0.03, 0.0, 0.1,
                                                 "m a refused stance may move to where the map lets the robot stand (the pose error)")),
         median_radius(c.params().get_in_range("median_radius", 2, 0, 5,
@@ -203,17 +199,20 @@ struct FootstepNode {
     standing.stance = feet.stance();
     pose = fsp::FootstepPlanner::centre_of(standing);
     stance_z = sole->translation().z();
-    start_stance.reset();
+    start_feet.reset();
     const Foot other = robot::other_foot(feet.stance());
     const auto other_sole = feet.sole_in_map(other, poses);
     if (!other_sole) return;
     const Pose2 at = humanav::geometry::to_pose2(*other_sole);
     const Pose2 beside = fsp::FootstepPlanner::standing_soles(*pose)[other == Foot::right ? 0 : 1];
-    if (std::hypot(at.x - beside.x, at.y - beside.y) <= together_tolerance &&
-        std::abs(humanav::geometry::normalize_angle(at.theta - beside.theta)) <= kTogetherYawTolerance)
+    if (std::hypot(at.x - beside.x, at.y - beside.y) <= fsp::kTogetherTolerance &&
+        std::abs(humanav::geometry::normalize_angle(at.theta - beside.theta)) <= fsp::kTogetherYawTolerance)
       return;
-    start_stance = feet.stance();
-    start_context = fsp::context_of_feet(standing.sole, at, together_tolerance, kTogetherYawTolerance);
+    fsp::StandingFeet apart;
+    apart.stance = feet.stance();
+    (other == Foot::right ? apart.right : apart.left) = at;
+    (other == Foot::right ? apart.left : apart.right) = standing.sole;
+    start_feet = apart;
   }
 
   void replan(const char* trigger) {
@@ -233,34 +232,41 @@ struct FootstepNode {
         y1 > terrain->origin_y + terrain->height * terrain->resolution)
       terrain = fsp::TerrainMap::from(humanav::grid::covering(*terrain, x0, y0, x1, y1));
     Pose2 start = *pose;
+    std::optional<fsp::StandingFeet> feet_apart = start_feet;
+    const fsp::StandingFeet standing = feet_apart ? *feet_apart : fsp::FootstepPlanner::side_by_side(start);
     plan_feet.reset();
-    auto refused = planner->standing_problem(*terrain, start);
+    auto refused = planner->standing_problem(*terrain, standing);
     if (refused && stance_z) {
       component.log().info("goal {}: the map refuses the stance ({}); the ground under the feet is taken where they stand",
                            goal_id, *refused);
-      plan_feet = StandingFeet{start, *stance_z};
+      plan_feet = GroundUnderFeet{{standing.right, standing.left}, *stance_z};
     }
     const fsp::TerrainMap& map = planning_map(*terrain);
     // The ground under the feet does not clear the body: standing within the IHMs' safety cells
     // of a wall (a passage) the standing body collides with the map although the robot stands
     // there. The nearest stance the map accepts is then the start (the executor aims the first
-    // step from the measured sole).
-    if (refused && plan_feet) refused = planner->standing_problem(map, start);
+    // step from the measured sole); feet apart move with it.
+    if (refused && plan_feet) refused = planner->standing_problem(map, standing);
     if (refused) {
       if (const auto shifted = fsp::nearest_standable_centre(*planner, map, start, max_start_shift)) {
         component.log().info("goal {}: the map refuses the stance ({}); planning from {:.1f} cm beside it", goal_id,
                              *refused, 100 * shifted->distance);
+        if (feet_apart)
+          for (Pose2* sole : {&feet_apart->right, &feet_apart->left})
+            sole->x += shifted->centre.x - start.x, sole->y += shifted->centre.y - start.y;
         start = shifted->centre;
       }
     }
-    if (start_stance)
-      component.log().info("goal {}: the feet stand apart: planning from the {} sole, the {} foot swinging first ({})", goal_id,
-                           robot::foot_name(*start_stance), robot::foot_name(robot::other_foot(*start_stance)),
-                           fsp::context_name(start_context));
-    plan = planner->plan(map, start, *goal, start_stance, start_context);
+    if (feet_apart) {
+      const Foot s = feet_apart->stance, o = robot::other_foot(s);
+      component.log().info("goal {}: the feet stand apart: the plan starts from both soles (the {} foot to swing {}, the {} foot {})",
+                           goal_id, robot::foot_name(o), fsp::context_name(fsp::context_of_feet(feet_apart->sole(s), feet_apart->sole(o))),
+                           robot::foot_name(s), fsp::context_name(fsp::context_of_feet(feet_apart->sole(o), feet_apart->sole(s))));
+    }
+    plan = planner->plan(map, start, *goal, feet_apart);
     if (!plan->ok()) {
       const std::string why = std::string(fsp::status_name(plan->status)) + ": " + plan->reason;
-      write_down_failure(map, start, why);
+      write_down_failure(map, start, feet_apart, why);
       return publish_failure(goal_id, why);
     }
     component.log().info("goal {} ({}): {} footsteps, {:.1f} s of walking, eps {:.2f}, first after {:.3f} s, {} states",
@@ -274,14 +280,15 @@ struct FootstepNode {
   /// feet set to where they stood (with_ground_under_feet), that stays so; else `map` itself.
   const fsp::TerrainMap& planning_map(const fsp::TerrainMap& map) {
     if (!plan_feet) return map;
-    ground_under_feet = fsp::with_ground_under_feet(*planner, map, plan_feet->centre, plan_feet->z);
+    ground_under_feet = fsp::with_ground_under_feet(*planner, map, plan_feet->soles, plan_feet->z);
     return *ground_under_feet;
   }
 
   /// The failed problem on `map` as files for humanav_fsp_plan_on_dump (`failure_dump_dir`; empty: off).
-  void write_down_failure(const fsp::TerrainMap& map, const Pose2& start, const std::string& why) {
+  void write_down_failure(const fsp::TerrainMap& map, const Pose2& start, const std::optional<fsp::StandingFeet>& feet,
+                          const std::string& why) {
     if (failure_dump_dir.empty()) return;
-    fsp::PlanningProblem problem{start, *goal, planner->options(), level_tolerance, why};
+    fsp::PlanningProblem problem{start, *goal, feet, planner->options(), level_tolerance, why};
     const std::string base = failure_dump_dir + "/footstep_goal_" + std::to_string(goal_id);
     std::string error;
     if (fsp::write_problem(base, map, problem, &error))
@@ -323,7 +330,6 @@ struct FootstepNode {
   std::string pose_source;
   fsp::PlannerOptions options;
   std::string ihm_cache;
-  double together_tolerance = 0.015;
   double max_start_shift = 0.03;
   int median_radius = 2;
   std::string failure_dump_dir;
@@ -335,13 +341,12 @@ struct FootstepNode {
   std::optional<fsp::TerrainMap> terrain;
   std::optional<Pose2> pose, goal;
   std::optional<double> stance_z;   // the corrected stance sole's height (pose_source: depth_odometry)
-  std::optional<Foot> start_stance;   // feet apart: the plan starts from this stance sole
-  fsp::Context start_context = fsp::Context::together;   // and the other foot swings first from here
-  struct StandingFeet {
-    Pose2 centre;
+  std::optional<fsp::StandingFeet> start_feet;   // feet apart: the plan starts from both soles
+  struct GroundUnderFeet {
+    std::array<Pose2, 2> soles;   // right, left
     double z;
   };
-  std::optional<StandingFeet> plan_feet;   // the plan started from feet the map refused
+  std::optional<GroundUnderFeet> plan_feet;   // the plan started from feet the map refused
   std::optional<fsp::TerrainMap> ground_under_feet;   // planning_map's result while plan_feet is set
   std::optional<fsp::PlanResult> plan;
   uint32_t goal_id = 0, seq = 0;

@@ -357,33 +357,42 @@ TEST(Planner, UnknownCellsAreFree) {
   EXPECT_FALSE(uses(r, ActionKind::t_step));
 }
 
-TEST(Planner, FeetApartStartFromTheStanceSoleWithTheOtherFootSwingingFirst) {
-  // The navigator no longer squares the feet up (an unchecked step): the plan starts from them.
+TEST(Planner, FeetApartStartFromBothSolesWithTheContextsWhereTheyStand) {
+  // The navigator no longer squares the feet up (a step nothing checks): the plan starts from them.
   const Pose2 stance{0.3, 0.45, 0};   // right sole; the left one 6 cm behind its standing place
   const Pose2 behind{0.24, 0.45 + kStandingSeparation, 0}, ahead{0.36, 0.45 + kStandingSeparation, 0};
-  EXPECT_EQ(context_of_feet(stance, behind, 0.015, 0.087), Context::forward);
-  EXPECT_EQ(context_of_feet(stance, ahead, 0.015, 0.087), Context::backward);
-  EXPECT_EQ(context_of_feet(stance, {0.305, 0.59, 0.03}, 0.015, 0.087), Context::together);   // a side step apart
-  EXPECT_EQ(context_of_feet(stance, {0.33, 0.575, M_PI / 2}, 0.015, 0.087), Context::t_posture);
-  TerrainMap map = TerrainMap::flat(1.4, 1.0, 0.004);
+  EXPECT_EQ(context_of_feet(stance, behind), Context::forward);
+  EXPECT_EQ(context_of_feet(behind, stance), Context::backward);
+  EXPECT_EQ(context_of_feet(stance, ahead), Context::backward);
+  EXPECT_EQ(context_of_feet(stance, {0.305, 0.59, 0.03}), Context::together);   // a side step apart
+  EXPECT_EQ(context_of_feet(stance, {0.33, 0.575, M_PI / 2}), Context::t_posture);
+  const TerrainMap map = TerrainMap::flat(1.4, 1.0, 0.004);
   PlannerOptions quick;
   quick.time_limit = 0.5;   // the first solution is enough here
   const FootstepPlanner planner(ActionSet::nao(), ihms(), quick);
   const Pose2 centre = centre_beside(stance, Foot::right);
-  for (Context c : {Context::forward, Context::backward}) {
-    const auto r = planner.plan(map, centre, {1.1, 0.5, 0}, Foot::right, c);
+  for (const Pose2& left : {behind, ahead}) {
+    const StandingFeet feet{stance, left, Foot::right};
+    const auto r = planner.plan(map, centre, {1.1, 0.5, 0}, feet);
     ASSERT_TRUE(r.ok()) << r.reason;
-    ASSERT_EQ(r.start_states.size(), 1u);
-    EXPECT_EQ(r.start_states[0].stance, Foot::right);
-    EXPECT_EQ(r.start_states[0].context, c);
-    EXPECT_NEAR(r.start_states[0].sole.x, stance.x, 1e-9);
-    EXPECT_NEAR(r.start_states[0].sole.y, stance.y, 1e-9);
-    ASSERT_FALSE(r.steps().empty());
-    EXPECT_EQ(r.steps().front().foot, Foot::left);
+    ASSERT_EQ(r.start_states.size(), 2u) << "either foot may swing first";
+    for (const auto& s : r.start_states) {
+      const Pose2& sole = feet.sole(s.stance);
+      EXPECT_NEAR(s.sole.x, sole.x, 1e-9);
+      EXPECT_NEAR(s.sole.y, sole.y, 1e-9);
+      EXPECT_EQ(s.context, context_of_feet(sole, feet.sole(humanav::robot::other_foot(s.stance))));
+    }
+    const auto steps = r.steps();
+    ASSERT_FALSE(steps.empty());
+    const auto& first = steps.front();
+    const Pose2 from = feet.sole(humanav::robot::other_foot(first.foot));
+    EXPECT_LE(std::hypot(first.pose.x - from.x, first.pose.y - from.y), 0.17) << "a step from where the other sole stands";
   }
-  const auto together = planner.plan(map, centre, {1.1, 0.5, 0});
-  ASSERT_TRUE(together.ok()) << together.reason;
-  EXPECT_EQ(together.start_states.size(), 2u) << "side by side, either foot may swing first";
+  // In the T posture only the T foot carries (its special action follows).
+  const StandingFeet t_posture{{0.33, 0.45 - 0.125, -M_PI / 2}, {0.3, 0.45, 0}, Foot::right};
+  const auto t = planner.plan(TerrainMap::flat(1.4, 1.0, 0.004), centre_beside(t_posture.right, Foot::right), {1.1, 0.5, 0}, t_posture);
+  ASSERT_EQ(t.start_states.size(), 1u);
+  EXPECT_EQ(t.start_states[0].context, Context::t_posture);
 }
 
 TEST(Planner, AFewScatteredCellsOfAFarViewCountAsUnknown) {
@@ -776,6 +785,15 @@ TEST(ProblemDump, AFailedProblemReadsBackWithItsOptions) {
   EXPECT_NEAR(back->options.special_footprint_grow, 0.012, 1e-12);
   EXPECT_NEAR(back->options.goal_yaw_tolerance, 0.2, 1e-9);
   EXPECT_NEAR(back->level_tolerance, 0.005, 1e-12);
+  EXPECT_FALSE(back->feet) << "feet side by side";
+  problem.feet = StandingFeet{{0.01, 0.25, 0.5}, {-0.02, 0.35, 0.45}, Foot::left};
+  ASSERT_TRUE(write_problem(base, map, problem));
+  const auto apart = read_problem(base + "_problem.txt");
+  ASSERT_TRUE(apart && apart->feet);
+  EXPECT_EQ(apart->feet->stance, Foot::left);
+  EXPECT_NEAR(apart->feet->right.x, 0.01, 1e-9);
+  EXPECT_NEAR(apart->feet->left.y, 0.35, 1e-9);
+  EXPECT_NEAR(apart->feet->left.theta, 0.45, 1e-9);
   const auto grid = humanav::grid::read_height_dump(base + "_map.bin");
   ASSERT_TRUE(grid);
   EXPECT_FLOAT_EQ(*grid->height_at(0.12, 0.3), 0.05f);

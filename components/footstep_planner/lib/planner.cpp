@@ -88,8 +88,17 @@ bool FootstepPlanner::too_sparse(const FootprintSupport& s, double grow, double 
   return s.known < options_.min_known_share * cells;
 }
 
-std::optional<std::string> FootstepPlanner::standing_problem(const TerrainMap& map, const Pose2& centre, double* z) const {
+StandingFeet FootstepPlanner::side_by_side(const Pose2& centre, Foot stance) {
   const auto [right, left] = standing_soles(centre);
+  return {right, left, stance};
+}
+
+std::optional<std::string> FootstepPlanner::standing_problem(const TerrainMap& map, const Pose2& centre, double* z) const {
+  return standing_problem(map, side_by_side(centre), z);
+}
+
+std::optional<std::string> FootstepPlanner::standing_problem(const TerrainMap& map, const StandingFeet& feet, double* z) const {
+  const Pose2 &right = feet.right, &left = feet.left;
   auto r = footprint_support(map, right, Foot::right, limits_, options_.footprint_grow);
   auto l = footprint_support(map, left, Foot::left, limits_, options_.footprint_grow);
   if (too_sparse(r, options_.footprint_grow, map.resolution)) r.known = 0;
@@ -98,7 +107,11 @@ std::optional<std::string> FootstepPlanner::standing_problem(const TerrainMap& m
   if (!l.flat(options_.flatness)) return "left footprint not flat (" + fmt_cm(l.top - l.bottom) + " of relief)";
   const double zr = r.known ? r.top : (l.known ? l.top : 0.0), zl = l.known ? l.top : zr;
   if (std::abs(zr - zl) > actions_[0].dz_max) return "feet at different heights (" + fmt_cm(zl - zr) + ")";
-  if (auto hit = ihms_.standing().first_collision(map, right, zr, false))
+  // The standing body's IHM is relative to the right sole of feet side by side: the body stands
+  // centred between the soles (the settled torso), feet apart too.
+  const double heading = right.theta + 0.5 * geometry::normalize_angle(left.theta - right.theta);
+  const Pose2 centre{0.5 * (right.x + left.x), 0.5 * (right.y + left.y), heading};
+  if (auto hit = ihms_.standing().first_collision(map, standing_soles(centre)[0], zr, false))
     return "body collides with the terrain at (" + std::to_string(hit->x()) + ", " + std::to_string(hit->y()) + ")";
   if (z) *z = zr;
   return std::nullopt;
@@ -446,7 +459,7 @@ struct Workspace {
 }  // namespace
 
 PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, const Pose2& goal,
-                                 std::optional<Foot> start_stance, Context start_context) const {
+                                 const std::optional<StandingFeet>& feet) const {
   // Wall time (the node's deadline), or the thread's CPU time for benchmarks on a shared machine.
   const auto cpu_now = process::thread_cpu_seconds;
   const bool cpu = options_.cpu_time_limit;
@@ -467,7 +480,8 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
   if (!map.contains(start.x, start.y)) return finish(PlanStatus::start_invalid, "start is off the heightmap");
   if (!map.contains(goal.x, goal.y)) return finish(PlanStatus::goal_invalid, "goal is off the heightmap");
   double start_z = 0;
-  if (auto bad = standing_problem(map, start, &start_z)) return finish(PlanStatus::start_invalid, "start in collision: " + *bad);
+  if (auto bad = feet ? standing_problem(map, *feet, &start_z) : standing_problem(map, start, &start_z))
+    return finish(PlanStatus::start_invalid, "start in collision: " + *bad);
   // The goal is a region (its position tolerance): it is unusable only if the robot can stand
   // nowhere in it - a far goal seen through a noisy depth camera often fails at its exact pose.
   const double tol = options_.goal_position_tolerance;
@@ -512,11 +526,14 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
 
   std::vector<Node>& nodes = workspace.nodes;
   StateIndex& index = workspace.index;
+  const bool in_t_posture = feet && context_of_feet(feet->sole(feet->stance), feet->sole(other_foot(feet->stance))) == Context::t_posture;
   for (Foot f : {Foot::right, Foot::left}) {
-    if (start_stance && f != *start_stance) continue;   // feet apart: the other foot swings first
+    if (in_t_posture && f != feet->stance) continue;   // only the T foot's special action follows
     Node n;
-    n.state = {geometry::compose(start, {0, f == Foot::right ? -kHalfSeparation : kHalfSeparation, 0}), f,
-               start_stance ? start_context : Context::together, start_z};
+    if (feet)
+      n.state = {feet->sole(f), f, context_of_feet(feet->sole(f), feet->sole(other_foot(f))), start_z};
+    else
+      n.state = {geometry::compose(start, {0, f == Foot::right ? -kHalfSeparation : kHalfSeparation, 0}), f, Context::together, start_z};
     n.grid = on_grid(n.state, tables.cell, tables.step, tables.bins, n.ix, n.iy, n.bin);
     n.g = 0;
     n.h = h_of(n);

@@ -22,8 +22,11 @@ bool write_problem(const std::string& base, const TerrainMap& map, const Plannin
   f << "# replay: humanav_fsp_plan_on_dump " << map_path << " --problem " << problem_path << "\n"
     << "# outcome: " << p.outcome << "\n"
     << "start " << p.start.x << " " << p.start.y << " " << p.start.theta / kDeg << "\n"
-    << "goal " << p.goal.x << " " << p.goal.y << " " << p.goal.theta / kDeg << "\n"
-    << "goal_position_tolerance " << o.goal_position_tolerance << "\n"
+    << "goal " << p.goal.x << " " << p.goal.y << " " << p.goal.theta / kDeg << "\n";
+  if (p.feet)
+    f << "start_feet_apart " << robot::foot_name(p.feet->stance) << " " << p.feet->right.x << " " << p.feet->right.y << " "
+      << p.feet->right.theta / kDeg << " " << p.feet->left.x << " " << p.feet->left.y << " " << p.feet->left.theta / kDeg << "\n";
+  f << "goal_position_tolerance " << o.goal_position_tolerance << "\n"
     << "goal_yaw_tolerance_deg " << o.goal_yaw_tolerance / kDeg << "\n"
     << "time_limit " << o.time_limit << "\n"
     << "initial_epsilon " << o.initial_epsilon << "\n"
@@ -63,7 +66,15 @@ std::optional<PlanningProblem> read_problem(const std::string& path, std::string
     std::string word;
     if (key == "start") pose(p.start), has_start = true;
     else if (key == "goal") pose(p.goal), has_goal = true;
-    else if (key == "goal_position_tolerance") in >> o.goal_position_tolerance;
+    else if (key == "start_feet_apart") {   // stance, right sole, left sole
+      StandingFeet feet;
+      in >> word;
+      if (word != "left" && word != "right") return fail("line " + std::to_string(n) + ": start_feet_apart needs left or right");
+      feet.stance = word == "left" ? Foot::left : Foot::right;
+      pose(feet.right);
+      pose(feet.left);
+      p.feet = feet;
+    } else if (key == "goal_position_tolerance") in >> o.goal_position_tolerance;
     else if (key == "goal_yaw_tolerance_deg") in >> o.goal_yaw_tolerance, o.goal_yaw_tolerance *= kDeg;
     else if (key == "time_limit") in >> o.time_limit;
     else if (key == "initial_epsilon") in >> o.initial_epsilon;

@@ -29,11 +29,10 @@ std::optional<StartShift> nearest_standable_centre(const FootstepPlanner& planne
   return std::nullopt;
 }
 
-TerrainMap with_ground_under_feet(const FootstepPlanner& planner, const TerrainMap& map, const Pose2& centre,
-                                  double measured_z) {
+TerrainMap with_ground_under_feet(const FootstepPlanner& planner, const TerrainMap& map,
+                                  const std::array<Pose2, 2>& soles, double measured_z) {
   const EngineLimits& l = planner.limits();
   const double grow = planner.options().footprint_grow;
-  const auto soles = FootstepPlanner::standing_soles(centre);
   const Foot feet[2] = {Foot::right, Foot::left};   // standing_soles' order
   double ground = measured_z, off = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 2; ++k) {

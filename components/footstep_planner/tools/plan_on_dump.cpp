@@ -60,10 +60,16 @@ int probe(const FootstepPlanner& planner, const TerrainMap& map, char** argv) {
 int plan(const FootstepPlanner& planner, const TerrainMap& map, const PlanningProblem& problem) {
   for (const auto& [what, pose] : {std::pair{"start", problem.start}, std::pair{"goal", problem.goal}})
     if (const auto why = planner.standing_problem(map, pose)) std::cout << what << ": " << *why << "\n";
-  const PlanResult r = planner.plan(map, problem.start, problem.goal);
+  const PlanResult r = planner.plan(map, problem.start, problem.goal, problem.feet);
   std::cout << status_name(r.status) << " " << r.reason << "; " << r.expansions << " expansions in " << r.planning_time_s
             << " s, first after " << r.first_solution_s << " s (" << r.first_solution_expansions << " expansions), cost "
             << r.cost << " s, eps " << r.epsilon << "\n";
+  if (!r.ok())   // why the first expansions fail: the start's successors, action by action
+    for (const auto& start : r.start_states) {
+      std::cout << "from the start state " << foot_name(start.stance) << " (" << start.sole.x << ", " << start.sole.y << ", "
+                << start.sole.theta / kDeg << " deg), " << context_name(start.context) << ":\n";
+      print_successors(planner, map, TerrainIndex(map), start, "  ");
+    }
   for (const auto& s : r.steps())
     std::cout << "  " << step_action_name(s.kind) << " " << foot_name(s.foot) << " (" << s.pose.x << ", " << s.pose.y << ", "
               << s.pose.theta / kDeg << " deg) z " << s.z << "\n";

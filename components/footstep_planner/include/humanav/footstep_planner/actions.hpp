@@ -77,11 +77,17 @@ inline Pose2 centre_beside(const Pose2& sole, Foot stance) {
   return geometry::compose(sole, {0, stance == Foot::right ? kHalfSeparation : -kHalfSeparation, 0});
 }
 
+/// Feet this close to side by side (m, rad) count as standing together (the navigator's and the
+/// planner node's tolerance).
+inline constexpr double kTogetherTolerance = 0.015;
+inline constexpr double kTogetherYawTolerance = 5.0 * M_PI / 180;
+
 /// How feet that stand apart continue: the context of the foot that swings next, `other_sole`,
 /// beside the `stance_sole` (map frame). Level with it within `tolerance` (m) and parallel within
 /// `yaw_tolerance` (rad): together; turned by more than a planar step turns (0.5 rad): the T
 /// posture; else forward (it stands behind) or backward (ahead), as a planar step leaves it.
-Context context_of_feet(const Pose2& stance_sole, const Pose2& other_sole, double tolerance, double yaw_tolerance);
+Context context_of_feet(const Pose2& stance_sole, const Pose2& other_sole, double tolerance = kTogetherTolerance,
+                        double yaw_tolerance = kTogetherYawTolerance);
 
 /// The controller's limits per action (docs/walking.md "Action set and controller limits"): the
 /// Nao's robot::NaoStepLimits, which sim::ControllerLimits uses too, so that the planner needs no

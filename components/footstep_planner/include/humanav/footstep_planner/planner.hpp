@@ -66,6 +66,13 @@ struct FootState {
   double z = 0;                 // z_s: where the engine set the sole down (top of its footprint)
 };
 
+/// Where both soles stand (map frame) and which foot carries: a plan's start from feet apart.
+struct StandingFeet {
+  Pose2 right, left;
+  Foot stance = Foot::right;
+  const Pose2& sole(Foot f) const { return f == Foot::right ? right : left; }
+};
+
 /// One footstep to execute (two per step-over / onto / down: lead, then trail).
 struct PlannedStep {
   Foot foot = Foot::left;       // the swing foot
@@ -107,12 +114,12 @@ class FootstepPlanner {
  public:
   FootstepPlanner(ActionSet actions, const IhmSet& ihms, PlannerOptions options = {});
 
-  /// Plans from the robot standing with its centre at `start` to `goal` (map frame). With the
-  /// feet side by side either foot may swing first (two start states); with `start_stance` the
-  /// plan starts from that stance sole (beside which `start` is the centre), the other foot
-  /// swinging first from where `start_context` says (context_of_feet).
+  /// Plans from the robot standing with its centre at `start` to `goal` (map frame), the feet
+  /// side by side, or standing apart at `feet`. Either foot may swing first (a start state per
+  /// stance sole, its context where the other foot stands: context_of_feet); from the T posture
+  /// only the T foot's special action.
   PlanResult plan(const TerrainMap& map, const Pose2& start, const Pose2& goal,
-                  std::optional<Foot> start_stance = std::nullopt, Context start_context = Context::together) const;
+                  const std::optional<StandingFeet>& feet = std::nullopt) const;
 
   /// Why the plan is no longer executable on `map` (nullopt: still valid). A changed map
   /// invalidates the plan only when one of its transitions fails the checks.
@@ -129,11 +136,14 @@ class FootstepPlanner {
   const BodyCore& body_core() const { return body_core_; }
   /// Why the robot cannot stand with its centre at `centre` (nullopt: it can); `z` its height.
   std::optional<std::string> standing_problem(const TerrainMap& map, const Pose2& centre, double* z = nullptr) const;
+  /// The same for feet standing apart: their footprints, and the standing body centred between them.
+  std::optional<std::string> standing_problem(const TerrainMap& map, const StandingFeet& feet, double* z = nullptr) const;
   /// Whether the map knows too little of the footprint `s` (grown by `grow`) to judge it (min_known_share).
   bool too_sparse(const FootprintSupport& s, double grow, double resolution) const;
   static Pose2 centre_of(const FootState& s);
   /// The right and left soles of the robot standing with its centre at `centre` (5.3.1).
   static std::array<Pose2, 2> standing_soles(const Pose2& centre);
+  static StandingFeet side_by_side(const Pose2& centre, Foot stance = Foot::right);
   const EngineLimits& limits() const { return limits_; }
 
  private:

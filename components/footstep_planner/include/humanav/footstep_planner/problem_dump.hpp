@@ -12,6 +12,7 @@ namespace humanav::footstep_planner {
 
 struct PlanningProblem {
   Pose2 start, goal;              // robot centre, map frame
+  std::optional<StandingFeet> feet;   // feet apart: where they stand (planner.hpp)
   PlannerOptions options;         // goal tolerances included
   double level_tolerance = 0.004; // ActionSet::Options::level_tolerance
   std::string outcome;            // what the planner said (status: reason); informational
