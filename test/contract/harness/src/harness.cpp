@@ -1,18 +1,39 @@
 #include <humanav/contract/harness.hpp>
 
-#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <csignal>
+#include <fcntl.h>
+#include <mutex>
+#include <stdexcept>
+#include <sys/file.h>
 #include <unistd.h>
 
 namespace humanav::contract {
 
+namespace {
+constexpr unsigned kTestDomains = 220;   // ids 1..220 (Cyclone allows 0..232)
+}  // namespace
+
 int unique_domain() {
-  // Parallel ctest processes have distinct pids; a counter separates fixtures of one process.
-  static std::atomic<int> counter{0};
-  return 1 + static_cast<int>((static_cast<unsigned>(getpid()) * 7u + static_cast<unsigned>(counter++)) % 220u);
+  // A pid-derived id alone collided: on 25 Dec contract_calibration compared its estimate with the
+  // true robot of a parallel test's simulator on the same domain (offsets 1.25 deg RMS "off").
+  // Each id is claimed with a lock file that this process holds until it exits.
+  static std::mutex mutex;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const auto dir = std::filesystem::temp_directory_path();
+  const unsigned start = static_cast<unsigned>(getpid()) * 7u;
+  for (unsigned k = 0; k < kTestDomains; ++k) {
+    const int domain = 1 + static_cast<int>((start + k) % kTestDomains);
+    const auto path = dir / ("humanav-test-domain-" + std::to_string(domain) + ".lock");
+    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return domain;   // the fd stays open: the claim lasts
+    ::close(fd);
+  }
+  throw std::runtime_error("no free DDS domain for the test: all " + std::to_string(kTestDomains) + " are claimed in " +
+                           dir.string());
 }
 
 std::string loopback_config() {

@@ -28,7 +28,8 @@ namespace humanav::contract {
 
 using namespace std::chrono_literals;
 
-/// A DDS domain id no other test process of this run uses (derived from the pid).
+/// A DDS domain id no other test process uses: claimed with a lock file in the temp directory,
+/// held until this process exits (each call claims another one).
 int unique_domain();
 /// The loopback Cyclone config of deploy/ (tests never leave the machine).
 std::string loopback_config();
