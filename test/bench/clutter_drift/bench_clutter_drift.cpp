@@ -37,6 +37,7 @@ Eigen::Vector3d step_position_error(const ClutterDriftResult& r, size_t i, human
 struct Summary {
   double depth_cm = NAN, depth_deg = NAN, odometry_cm = NAN, odometry_deg = NAN;
   double alignment_s = NAN, plain_s = NAN, heightmap_ms = NAN;
+  double prepare_s = NAN, gicp_s = NAN, edges_s = NAN;   // medians of the alignment's parts
   int aligned = 0, fallbacks = 0, same_place = 0, edge_refined = 0, retried = 0, reanchored = 0;
   // RMS over the stops of the error of the motion since the previous stop: less at the mercy of
   // errors cancelling than the endpoint drift.
@@ -53,7 +54,7 @@ Summary summarise(const ClutterDriftResult& r) {
   s.depth_deg = kDeg * humanav::bench::yaw_error(last, last.estimate) / metres;
   s.odometry_cm = 100 * humanav::bench::xy_error(last, last.odometry) / metres;
   s.odometry_deg = kDeg * humanav::bench::yaw_error(last, last.odometry) / metres;
-  std::vector<double> align, plain, map;
+  std::vector<double> align, plain, map, prepare, gicp, edges;
   for (size_t i = 1; i < r.stops.size(); ++i) {
     const auto& st = r.stops[i];
     if (st.same_place) {   // nothing aligned: neither a fallback nor an alignment time
@@ -61,6 +62,9 @@ Summary summarise(const ClutterDriftResult& r) {
       continue;
     }
     align.push_back(st.alignment_s);
+    prepare.push_back(st.prepare_s);
+    gicp.push_back(st.gicp_s);
+    edges.push_back(st.edges_s);
     if (st.plain_alignment_s > 0) plain.push_back(st.plain_alignment_s);
     st.aligned ? ++s.aligned : ++s.fallbacks;
     s.edge_refined += st.edge_refined;
@@ -76,6 +80,9 @@ Summary summarise(const ClutterDriftResult& r) {
   s.step_yaw_rms_deg = std::sqrt(yaw2 / static_cast<double>(r.stops.size() - 1));
   s.step_xy_rms_cm = std::sqrt(xy2 / static_cast<double>(r.stops.size() - 1));
   s.alignment_s = median(align);
+  s.prepare_s = median(prepare);
+  s.gicp_s = median(gicp);
+  s.edges_s = median(edges);
   s.plain_s = median(plain);
   s.heightmap_ms = median(map);
   return s;
@@ -121,6 +128,7 @@ void print_table(const ClutterDriftResult& r, const Summary& s) {
   std::printf("%-34s %10.2f\n", "depth step yaw error RMS deg", s.step_yaw_rms_deg);
   std::printf("%-34s %10.2f\n", "depth step xy error RMS cm", s.step_xy_rms_cm);
   std::printf("%-34s %10.3f %10s %10.2f\n", "alignment s (median)", s.alignment_s, "<= 0.1", 0.41);
+  std::printf("%-34s %10.3f / %.3f / %.3f\n", "  of it: prepare / GICP / edges s", s.prepare_s, s.gicp_s, s.edges_s);
   std::printf("%-34s %10.3f\n", "plain GICP on raw clouds s (median)", s.plain_s);
   std::printf("%-34s %10.1f\n", "speed-up over plain GICP (ratio)", s.ratio());
   std::printf("%-34s %10.2f %10s %10.0f\n", "heightmap update ms (median)", s.heightmap_ms, "<= 20", 70.0);
@@ -152,6 +160,9 @@ void write_json(const ClutterDriftResult& r, const Summary& s, const humanav::be
       << "  \"depth_step_yaw_error_rms_deg\": " << num(s.step_yaw_rms_deg) << ",\n"
       << "  \"depth_step_xy_error_rms_cm\": " << num(s.step_xy_rms_cm) << ",\n"
       << "  \"alignment_s_median\": " << num(s.alignment_s) << ",\n"
+      << "  \"alignment_prepare_s_median\": " << num(s.prepare_s) << ",\n"
+      << "  \"alignment_gicp_s_median\": " << num(s.gicp_s) << ",\n"
+      << "  \"alignment_height_edges_s_median\": " << num(s.edges_s) << ",\n"
       << "  \"plain_gicp_alignment_s_median\": " << num(s.plain_s) << ",\n"
       << "  \"alignment_speed_ratio\": " << num(s.ratio()) << ",\n"
       << "  \"heightmap_update_ms_median\": " << num(s.heightmap_ms) << ",\n"

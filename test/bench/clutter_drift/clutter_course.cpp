@@ -222,7 +222,10 @@ class Course {
     s.aligned = step.aligned;
     s.same_place = step.same_place;
     s.fallback = step.fallback;
-    s.alignment_s = step.prepare_seconds + step.alignment.seconds + step.other_alignment_seconds + step.edges.seconds;
+    s.prepare_s = step.prepare_seconds;
+    s.gicp_s = step.alignment.seconds + step.other_alignment_seconds;
+    s.edges_s = step.edges.seconds;
+    s.alignment_s = s.prepare_s + s.gicp_s + s.edges_s;
     s.edge_refined = !step.edge_refinement.isZero();
     s.retried = step.aligned && step.alignment.retried;
     s.reanchored = step.reanchored;
