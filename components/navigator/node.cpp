@@ -231,6 +231,8 @@ nav::FootstepExecutorOptions read_footstep_options(humanav::runtime::Params& p) 
                              "raise the views at every stop beside a tall obstacle (false: every other one)");
   o.max_rejections = p.get_in_range("footsteps.max_rejections", o.max_rejections, 1, 10,
                                     "consecutive chunks the walking controller rejects before the goal fails (the others are planned again)");
+  o.waypoint_distance = p.get_in_range("footsteps.waypoint_distance", o.waypoint_distance, 0.0, 5.0,
+                                       "m: no plan to a farther goal plans to a waypoint this far toward it first (0: off)");
   o.raise_above = p.get_in_range("footsteps.raise_above", o.raise_above, 0.01, 1.0,
                                  "m above the plan's landings: a cell this high near the path asks for raised views");
   o.settle_s = p.get_in_range("footsteps.settle_s", o.settle_s, 0.01, 5.0, "s standing before the head turns");

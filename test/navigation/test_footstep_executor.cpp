@@ -242,6 +242,31 @@ TEST(FootstepExecutor, ReplansFromTheFeetAsTheyStandWhenThePlanIsInvalidated) {
   EXPECT_EQ(h.executor.status().state, nav::NavState::replanning);
 }
 
+TEST(FootstepExecutor, NoPlanToAFarGoalPlansToAWaypointTowardItAndThenToTheGoal) {
+  Harness h;
+  h.handle(h.executor.on_goal(goal_at(1.5)));
+  h.run(6.0);
+  ASSERT_EQ(h.requests.size(), 1u);
+  h.handle(h.executor.on_plan(h.requests.at(0).id, {}, "timeout: no plan within 5 s", false));
+  ASSERT_EQ(h.requests.size(), 2u) << "at once: the same map, a nearer goal";
+  EXPECT_NEAR(h.requests[1].goal.x, 0.5, 1e-9);
+  EXPECT_NEAR(h.requests[1].goal.y, 0.0, 1e-9);
+  EXPECT_GE(h.requests[1].yaw_tolerance, M_PI);
+  h.handle(h.executor.on_plan(h.requests.at(1).id, straight_plan(7)));
+  h.run(20.0);
+  ASSERT_EQ(h.requests.size(), 3u) << "the waypoint reached, the goal again";
+  EXPECT_NEAR(h.requests[2].goal.x, 1.5, 1e-9);
+  bool said = false;
+  for (const auto& n : h.notes) said |= n.find("the waypoint is reached") != std::string::npos;
+  EXPECT_TRUE(said);
+  // Within waypoint_distance of the goal a failed plan counts as before.
+  Harness near;
+  near.handle(near.executor.on_goal(goal_at(0.4)));
+  near.run(6.0);
+  near.handle(near.executor.on_plan(near.requests.at(0).id, {}, "goal unreachable", false));
+  EXPECT_EQ(near.requests.size(), 1u) << "no waypoint: it looks again first";
+}
+
 TEST(FootstepExecutor, ReplansWhenTheStanceSoleIsTooFarFromThePlan) {
   Harness h;
   h.robot.slip = {0.0, 0.03, 0.0};   // 3 cm sideways per step: more than max_deviation

@@ -46,6 +46,7 @@ std::string validate(const FootstepExecutorOptions& o) {
     if (!(t > 0)) return "times must be positive";
   if (!(o.max_deviation > 0 && o.max_special_deviation > 0)) return "tolerances must be positive";
   if (!(o.separation > 0.08 && o.separation < 0.2)) return "separation must be in (0.08, 0.2) m";
+  if (!(o.waypoint_distance >= 0)) return "waypoint_distance must be >= 0";
   if (o.max_plan_failures < 1) return "max_plan_failures must be >= 1";
   if (!(o.raised_head_pitch >= -38.5 * M_PI / 180 && o.raised_head_pitch <= o.head_pitch))
     return "raised_head_pitch must be within the head's range (>= -38.5 deg) and not below head_pitch";
@@ -90,6 +91,7 @@ ExecutorOutput FootstepExecutor::on_goal(const GoalSpec& goal, const std::string
   plan_.clear();
   next_ = 0;
   plan_failures_ = unusable_plans_ = rejections_ = 0;
+  waypoint_.reset();
   unanswered_since_ns_ = -1;
   invalidated_.clear();
   if (!invalid.empty()) return fail("goal refused: " + invalid);
@@ -266,7 +268,9 @@ ExecutorOutput FootstepExecutor::decide(ExecutorOutput out) {
   }
   if (have_plan_ && next_ >= plan_.size()) {
     const Pose2 c = feet_->centre();
-    invalidated_ = "the plan is done but the goal is " + format_cm(std::hypot(goal_.pose.x - c.x, goal_.pose.y - c.y)) + " away";
+    invalidated_ = waypoint_ ? "the waypoint is reached, the goal is " + format_cm(std::hypot(goal_.pose.x - c.x, goal_.pose.y - c.y)) + " away"
+                             : "the plan is done but the goal is " + format_cm(std::hypot(goal_.pose.x - c.x, goal_.pose.y - c.y)) + " away";
+    waypoint_.reset();
   }
   const auto why = why_replan();
   if (!why) return send_chunk(std::move(out));
@@ -281,13 +285,26 @@ ExecutorOutput FootstepExecutor::decide(ExecutorOutput out) {
   return request_plan(std::move(out));
 }
 
+std::optional<GoalSpec> FootstepExecutor::waypoint_toward_goal() const {
+  if (!feet_ || !(options_.waypoint_distance > 0)) return std::nullopt;
+  const Pose2 c = feet_->centre();
+  const double dx = goal_.pose.x - c.x, dy = goal_.pose.y - c.y, d = std::hypot(dx, dy);
+  if (d <= options_.waypoint_distance + goal_.position_tolerance) return std::nullopt;
+  GoalSpec w = goal_;
+  const double share = options_.waypoint_distance / d;
+  w.pose = {c.x + share * dx, c.y + share * dy, std::atan2(dy, dx)};
+  w.yaw_tolerance = M_PI;   // any heading: the plan to the goal turns as it needs
+  return w;
+}
+
 ExecutorOutput FootstepExecutor::request_plan(ExecutorOutput out) {
   phase_ = Phase::requesting;
   phase_since_ns_ = now_ns_;
   pending_request_ = ++request_id_;
   request_sent_ns_ = now_ns_;
   if (unanswered_since_ns_ < 0) unanswered_since_ns_ = now_ns_;
-  out.request = PlanRequest{pending_request_, goal_.pose, goal_.position_tolerance, goal_.yaw_tolerance};
+  const GoalSpec& target = waypoint_ ? *waypoint_ : goal_;
+  out.request = PlanRequest{pending_request_, target.pose, target.position_tolerance, target.yaw_tolerance};
   return set_state(status_.replans > 0 ? NavState::replanning : NavState::planning, "waiting for the footstep plan", std::move(out));
 }
 
@@ -379,14 +396,27 @@ ExecutorOutput FootstepExecutor::on_plan(uint32_t request_id, std::vector<PlanSt
   }
   ExecutorOutput out;
   unanswered_since_ns_ = -1;
+  if (found && steps.empty() && waypoint_) {   // at the waypoint already: on to the goal
+    waypoint_.reset();
+    return request_plan(std::move(out));
+  }
   if (found && steps.empty()) {   // the planner finds the robot within the goal's tolerance
     phase_ = Phase::done;
     out.head = head(0, options_.return_s);
     return set_state(NavState::succeeded, "", std::move(out));
   }
   if (steps.empty()) {
-    ++plan_failures_;
     const std::string why = "no footstep plan" + (reason.empty() ? std::string() : ": " + reason);
+    if (!waypoint_) {
+      if ((waypoint_ = waypoint_toward_goal())) {
+        // Far terrain is mapped coarsely (depth noise grows with d^2): a slot 1.2 m away, its
+        // floor mapped with 6-8 mm bumps, refused every step (clutter_course, 25 Dec). Closer,
+        // the views map it finely.
+        out.notes.push_back(why + "; planning to a waypoint " + format_cm(options_.waypoint_distance) + " toward the goal first");
+        return request_plan(std::move(out));
+      }
+    }
+    ++plan_failures_;
     if (plan_failures_ >= options_.max_plan_failures) return fail(why + " (" + std::to_string(plan_failures_) + " attempts)");
     out.notes.push_back(why + "; looking again");
     return start_looking(set_state(NavState::replanning, why, std::move(out)));

@@ -100,6 +100,9 @@ struct FootstepExecutorOptions {
   double max_limit_clamp = 0.01;                 // m (and 2x as rad) a corrected special step / first step may be pulled into the limits
   double separation = 0.095;                     // m between standing soles (nao.md)
   int max_plan_failures = 3;                     // consecutive empty plans: the goal fails
+  // No plan to a goal farther than this: plan to a waypoint this far along the way, look again
+  // from there (the far terrain mapped from closer), then plan to the goal (0: off).
+  double waypoint_distance = 0.5;
   // Consecutive chunks the walking controller rejects before the goal fails; the ones before
   // are planned again from the feet (1: the first rejection fails, as before 25 Dec).
   int max_rejections = 2;
@@ -175,6 +178,8 @@ class FootstepExecutor {
   ExecutorOutput start_looking(ExecutorOutput out);
   ExecutorOutput decide(ExecutorOutput out);
   ExecutorOutput request_plan(ExecutorOutput out);
+  /// After a failed plan to a far goal: a waypoint waypoint_distance along the way (nullopt: none).
+  std::optional<GoalSpec> waypoint_toward_goal() const;
   /// as_planned: a special action's lead as planned relative to the T stance, not re-aimed
   /// from the measured one (after the controller rejected the re-aimed lead).
   ExecutorOutput send_chunk(ExecutorOutput out, bool as_planned = false);
@@ -191,6 +196,7 @@ class FootstepExecutor {
   FootstepExecutorOptions options_;
   Status status_;
   GoalSpec goal_;
+  std::optional<GoalSpec> waypoint_;   // planned to instead of goal_ until the feet reach it
   Phase phase_ = Phase::idle;
   int64_t now_ns_ = 0, phase_since_ns_ = 0;
   int64_t request_sent_ns_ = 0;   // when the pending plan request was sent
