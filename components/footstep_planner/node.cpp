@@ -37,6 +37,17 @@ using humanav::geometry::Pose2;
 using humanav::robot::Foot;
 namespace robot = humanav::robot;
 
+/// Where the first swing of a start state comes from, for the log.
+const char* swing_from(fsp::Context c) {
+  switch (c) {
+    case fsp::Context::forward: return "from behind";
+    case fsp::Context::backward: return "from ahead of";
+    case fsp::Context::together: return "from beside";
+    case fsp::Context::t_posture: return "out of the T beside";
+  }
+  return "?";
+}
+
 fsp::PlannerOptions read_options(humanav::runtime::Params& p) {
   fsp::PlannerOptions o;
   o.time_limit = p.get_in_range("time_limit", 2.0, 0.05, 60.0, "s per plan (ARA* improves until then)");
@@ -189,8 +200,8 @@ struct FootstepNode {
   }
 
   /// The robot's centre for planning: beside the corrected stance sole (thesis 5.3.1: plans start
-  /// from the stance foot). Feet side by side may swing either first; feet apart start from the
-  /// stance sole, the other foot swinging first from where it stands (no unplanned squaring step).
+  /// from the stance foot). Feet side by side or apart, either may swing first; apart, the plan
+  /// starts from both soles where they stand (no unplanned squaring step before it).
   void update_start() {
     const auto sole = feet.sole_in_map(feet.stance(), poses);
     if (!sole) return;
@@ -259,9 +270,10 @@ struct FootstepNode {
     }
     if (feet_apart) {
       const Foot s = feet_apart->stance, o = robot::other_foot(s);
-      component.log().info("goal {}: the feet stand apart: the plan starts from both soles (the {} foot to swing {}, the {} foot {})",
-                           goal_id, robot::foot_name(o), fsp::context_name(fsp::context_of_feet(feet_apart->sole(s), feet_apart->sole(o))),
-                           robot::foot_name(s), fsp::context_name(fsp::context_of_feet(feet_apart->sole(o), feet_apart->sole(s))));
+      component.log().info("goal {}: the feet stand apart: the plan starts from both soles (the {} foot swings {} the {} one, or the {} foot {} the {} one)",
+                           goal_id, robot::foot_name(o), swing_from(fsp::context_of_feet(feet_apart->sole(s), feet_apart->sole(o))),
+                           robot::foot_name(s), robot::foot_name(s),
+                           swing_from(fsp::context_of_feet(feet_apart->sole(o), feet_apart->sole(s))), robot::foot_name(o));
     }
     plan = planner->plan(map, start, *goal, feet_apart);
     if (!plan->ok()) {
