@@ -215,7 +215,7 @@ struct FootstepNode {
     const auto other_sole = feet.sole_in_map(other, poses);
     if (!other_sole) return;
     const Pose2 at = humanav::geometry::to_pose2(*other_sole);
-    const Pose2 beside = fsp::FootstepPlanner::standing_soles(*pose)[other == Foot::right ? 0 : 1];
+    const Pose2 beside = fsp::FootstepPlanner::side_by_side(*pose).sole(other);
     if (std::hypot(at.x - beside.x, at.y - beside.y) <= fsp::kTogetherTolerance &&
         std::abs(humanav::geometry::normalize_angle(at.theta - beside.theta)) <= fsp::kTogetherYawTolerance)
       return;
@@ -250,7 +250,7 @@ struct FootstepNode {
     if (refused && stance_z) {
       component.log().info("goal {}: the map refuses the stance ({}); the ground under the feet is taken where they stand",
                            goal_id, *refused);
-      plan_feet = GroundUnderFeet{{standing.right, standing.left}, *stance_z};
+      plan_feet = GroundUnderFeet{standing, *stance_z};
     }
     const fsp::TerrainMap& map = planning_map(*terrain);
     // The ground under the feet does not clear the body: standing within the IHMs' safety cells
@@ -355,7 +355,7 @@ struct FootstepNode {
   std::optional<double> stance_z;   // the corrected stance sole's height (pose_source: depth_odometry)
   std::optional<fsp::StandingFeet> start_feet;   // feet apart: the plan starts from both soles
   struct GroundUnderFeet {
-    std::array<Pose2, 2> soles;   // right, left
+    fsp::StandingFeet soles;
     double z;
   };
   std::optional<GroundUnderFeet> plan_feet;   // the plan started from feet the map refused

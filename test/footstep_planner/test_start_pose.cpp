@@ -65,7 +65,7 @@ TEST(StartPose, TheGroundUnderTheFeetIsWhereTheFeetStand) {
   const TerrainMap map = bar_map();
   const Pose2 stance = toes_into_bar(planner, 0.01);
   ASSERT_TRUE(planner.standing_problem(map, stance));
-  const TerrainMap fixed = with_ground_under_feet(planner, map, FootstepPlanner::standing_soles(stance), 0.002);
+  const TerrainMap fixed = with_ground_under_feet(planner, map, FootstepPlanner::side_by_side(stance), 0.002);
   EXPECT_FALSE(planner.standing_problem(fixed, stance)) << *planner.standing_problem(fixed, stance);
   EXPECT_FLOAT_EQ(fixed.height_at(0.603, 0.5 + 0.0475), 0.0f);   // under the left toes
   EXPECT_FLOAT_EQ(fixed.height_at(0.63, 0.5), 0.06f);            // beyond them: still the bar
@@ -92,7 +92,7 @@ TEST(StartPose, ABodyWithinTheSafetyCellsOfAWallStartsBesideIt) {
   const auto refused = planner.standing_problem(map, stance);
   ASSERT_TRUE(refused) << "the test needs a wall the standing body touches";
   EXPECT_NE(refused->find("body collides"), std::string::npos) << *refused;
-  const TerrainMap fixed = with_ground_under_feet(planner, map, FootstepPlanner::standing_soles(stance), 0.0);
+  const TerrainMap fixed = with_ground_under_feet(planner, map, FootstepPlanner::side_by_side(stance), 0.0);
   ASSERT_TRUE(planner.standing_problem(fixed, stance)) << "the feet's ground leaves the body's collision";
   const auto s = nearest_standable_centre(planner, fixed, stance, 0.03);
   ASSERT_TRUE(s);

@@ -480,8 +480,8 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
   if (!map.contains(start.x, start.y)) return finish(PlanStatus::start_invalid, "start is off the heightmap");
   if (!map.contains(goal.x, goal.y)) return finish(PlanStatus::goal_invalid, "goal is off the heightmap");
   double start_z = 0;
-  if (auto bad = feet ? standing_problem(map, *feet, &start_z) : standing_problem(map, start, &start_z))
-    return finish(PlanStatus::start_invalid, "start in collision: " + *bad);
+  const StandingFeet standing = feet ? *feet : side_by_side(start);
+  if (auto bad = standing_problem(map, standing, &start_z)) return finish(PlanStatus::start_invalid, "start in collision: " + *bad);
   // The goal is a region (its position tolerance): it is unusable only if the robot can stand
   // nowhere in it - a far goal seen through a noisy depth camera often fails at its exact pose.
   const double tol = options_.goal_position_tolerance;
@@ -526,14 +526,12 @@ PlanResult FootstepPlanner::plan(const TerrainMap& map, const Pose2& start, cons
 
   std::vector<Node>& nodes = workspace.nodes;
   StateIndex& index = workspace.index;
-  const bool in_t_posture = feet && context_of_feet(feet->sole(feet->stance), feet->sole(other_foot(feet->stance))) == Context::t_posture;
   for (Foot f : {Foot::right, Foot::left}) {
-    if (in_t_posture && f != feet->stance) continue;   // only the T foot's special action follows
+    // Side by side the context is `together`; apart it says where the other foot swings from.
+    const Context context = context_of_feet(standing.sole(f), standing.sole(other_foot(f)));
+    if (context == Context::t_posture && f != standing.stance) continue;   // only the T foot's special action follows
     Node n;
-    if (feet)
-      n.state = {feet->sole(f), f, context_of_feet(feet->sole(f), feet->sole(other_foot(f))), start_z};
-    else
-      n.state = {geometry::compose(start, {0, f == Foot::right ? -kHalfSeparation : kHalfSeparation, 0}), f, Context::together, start_z};
+    n.state = {standing.sole(f), f, context, start_z};
     n.grid = on_grid(n.state, tables.cell, tables.step, tables.bins, n.ix, n.iy, n.bin);
     n.g = 0;
     n.h = h_of(n);

@@ -30,10 +30,11 @@ std::optional<StartShift> nearest_standable_centre(const FootstepPlanner& planne
 }
 
 TerrainMap with_ground_under_feet(const FootstepPlanner& planner, const TerrainMap& map,
-                                  const std::array<Pose2, 2>& soles, double measured_z) {
+                                  const StandingFeet& standing, double measured_z) {
   const EngineLimits& l = planner.limits();
   const double grow = planner.options().footprint_grow;
-  const Foot feet[2] = {Foot::right, Foot::left};   // standing_soles' order
+  const std::array<Pose2, 2> soles{standing.right, standing.left};
+  const Foot feet[2] = {Foot::right, Foot::left};
   double ground = measured_z, off = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 2; ++k) {
     const auto s = footprint_support(map, soles[k], feet[k], l, grow);

@@ -268,8 +268,8 @@ ExecutorOutput FootstepExecutor::decide(ExecutorOutput out) {
   }
   if (have_plan_ && next_ >= plan_.size()) {
     const Pose2 c = feet_->centre();
-    invalidated_ = waypoint_ ? "the waypoint is reached, the goal is " + format_cm(std::hypot(goal_.pose.x - c.x, goal_.pose.y - c.y)) + " away"
-                             : "the plan is done but the goal is " + format_cm(std::hypot(goal_.pose.x - c.x, goal_.pose.y - c.y)) + " away";
+    const std::string away = format_cm(std::hypot(goal_.pose.x - c.x, goal_.pose.y - c.y));
+    invalidated_ = (waypoint_ ? "the waypoint is reached, the goal is " : "the plan is done but the goal is ") + away + " away";
     waypoint_.reset();
   }
   const auto why = why_replan();

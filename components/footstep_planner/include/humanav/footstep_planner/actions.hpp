@@ -77,8 +77,8 @@ inline Pose2 centre_beside(const Pose2& sole, Foot stance) {
   return geometry::compose(sole, {0, stance == Foot::right ? kHalfSeparation : -kHalfSeparation, 0});
 }
 
-/// Feet this close to side by side (m, rad) count as standing together (the navigator's and the
-/// planner node's tolerance).
+/// Feet this close to side by side (m, rad) count as standing together (context_of_feet, and the
+/// planner node's choice between a start side by side and one from feet apart).
 inline constexpr double kTogetherTolerance = 0.015;
 inline constexpr double kTogetherYawTolerance = 5.0 * M_PI / 180;
 

@@ -27,12 +27,12 @@ std::optional<StartShift> nearest_standable_centre(const FootstepPlanner& planne
                                                   const Pose2& centre, double max_shift, double step = 0.005);
 
 /// The map with the ground under the standing robot's feet where the feet are: the robot stands
-/// on `soles` (right, left: FootstepPlanner::standing_soles of its centre, or where feet apart
-/// stand) measured at `measured_z` (the corrected pose), so the cells under both soles (grown by the footprint margin) take the
+/// on `feet` (FootstepPlanner::side_by_side of its centre, or where feet apart stand), its soles
+/// measured at `measured_z` (the corrected pose), so the cells under both soles (grown by the footprint margin) take the
 /// map's height there nearest measured_z. The feet occupy that space; relief the map shows there
 /// is its error (a riser or bar edge mapped a centimetre off; the feet also hide the floor). A
 /// plan from a shifted start instead begins with a step the feet cannot make from where they are.
 TerrainMap with_ground_under_feet(const FootstepPlanner& planner, const TerrainMap& map,
-                                  const std::array<Pose2, 2>& soles, double measured_z);
+                                  const StandingFeet& feet, double measured_z);
 
 }  // namespace humanav::footstep_planner

@@ -3,8 +3,8 @@
 // mode. For a goal it
 //   1. stands, looks left and right (head yaw +-17 deg, camera 50 deg down) so that
 //      depth_odometry and the heightmap get a combined cloud (5.5), and waits for both updates;
-//   2. asks the footstep planner for a plan from where the feet are (the planner starts from the
-//      stance sole with the other foot where it stands);
+//   2. asks the footstep planner for a plan from where the feet are (the planner starts from both
+//      soles where they stand; a far goal without a plan is approached through a waypoint);
 //   3. executes the plan with the walking engine, two footsteps at a time (a T-step with its
 //      step-over / onto / down is one chunk), each chunk's first step aimed from the measured
 //      stance sole at the planned landing so that slip does not accumulate;

@@ -48,8 +48,8 @@ struct WalkingParams {
   bool check_collisions = true;          // whole-body FCL checks every tick (off: faster drift statistics)
   double reach_position_tolerance = 1e-3;  // IK residual beyond which a planned motion is unreachable (m)
   double reach_rotation_tolerance = 0.01;  // (rad)
-  int reach_samples_per_step = 12;       // IK checks per step when validating a command
   double stance_blend_duration = 0.2;    // s over which the body settles onto a new stance foot
+  int reach_samples_per_step = 12;       // IK checks per step when validating a command
 };
 
 /// The walking posture of the arms and head (NAOqi-like), servo commands per joint name.
