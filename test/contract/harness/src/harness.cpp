@@ -17,8 +17,9 @@ constexpr unsigned kTestDomains = 220;   // ids 1..220 (Cyclone allows 0..232)
 }  // namespace
 
 int unique_domain() {
-  // A pid-derived id alone collided: on 25 Dec contract_calibration compared its estimate with the
-  // true robot of a parallel test's simulator on the same domain (offsets 1.25 deg RMS "off").
+  // A pid-derived id alone can collide: on 25 Dec contract_calibration's estimate, a good fit,
+  // disagreed with the truth like another robot's (offsets 1.25 deg RMS "off") while two tests
+  // with simulators ran beside it - most likely one of them on the same domain.
   // Each id is claimed with a lock file that this process holds until it exits.
   static std::mutex mutex;
   const std::lock_guard<std::mutex> lock(mutex);
