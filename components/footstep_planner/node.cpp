@@ -59,6 +59,8 @@ fsp::PlannerOptions read_options(humanav::runtime::Params& p) {
   o.flatness = p.get_in_range("flatness", o.flatness, 0.001, 0.05, "m of relief a footprint may have");
   o.footprint_grow = p.get_in_range("footprint_margin", o.footprint_grow, 0.0, 0.03,
                                     "m around each sole that must be as flat as under it: the clearance a landing keeps from a bar or riser");
+  o.planar_toe_heel_grow = p.get_in_range("planar_toe_heel_margin", o.planar_toe_heel_grow, 0.0, 0.05,
+                                          "m: footprint_margin beyond the toe and heel of a planar step (the slip of a landing)");
   o.special_footprint_grow = p.get_in_range("special_footprint_margin", o.special_footprint_grow, 0.0, 0.03,
                                             "m: footprint_margin for the lead and trail of a step-over");
   o.height_change_footprint_grow = p.get_in_range("height_change_footprint_margin", o.height_change_footprint_grow, 0.0, 0.05,

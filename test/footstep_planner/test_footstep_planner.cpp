@@ -112,6 +112,33 @@ TEST(Collision, AStepOverLandsItsFeetFartherFromTheBarThanAPlanarStep) {
   EXPECT_EQ(crosses(0.555, 0.012), "ok");
 }
 
+TEST(Collision, APlanarStepKeepsItsToeFartherFromARiserThanItsSide) {
+  // A 5 cm riser at x 0.70 ahead of a right stance: every planar step from stances 0.40 .. 0.62
+  // keeps planar_toe_heel_grow (1.5 cm) between its toe and the riser's first cell centre
+  // (0.702); with the toe margin down to footprint_grow (4 mm) some land within 1 cm of it.
+  TerrainMap map = TerrainMap::flat(1.4, 1.0, 0.004);
+  map.fill_box(0.70, 0, 1.4, 1.0, 0.05);
+  const TerrainIndex index(map);
+  const auto closest_toe = [&](double toe_heel_grow) {
+    PlannerOptions o = exhaustive();
+    o.planar_toe_heel_grow = toe_heel_grow;
+    const FootstepPlanner planner(ActionSet::nao(), ihms(), o);
+    double toe = -1;
+    for (double x = 0.40; x <= 0.62; x += 0.005) {
+      const FootState stance{{x, 0.5, 0.0}, Foot::right, Context::together, 0};
+      for (int a = 0; a < static_cast<int>(planner.actions().size()); ++a) {
+        if (planner.actions()[a].kind != ActionKind::planar) continue;
+        if (const auto t = planner.successor(map, index, stance, a)) toe = std::max(toe, x_extent(t->to.stance, t->to.sole).second);
+      }
+    }
+    return toe;
+  };
+  const double with_margin = closest_toe(0.015), without = closest_toe(0.004);
+  EXPECT_GT(with_margin, 0.65);   // the steps still reach toward the riser
+  EXPECT_LT(with_margin, 0.702 - 0.015);
+  EXPECT_GT(without, 0.702 - 0.010);
+}
+
 TEST(Collision, StepOverAcceptsASixCentimetreBarAndRejectsATallerOne) {
   const FootstepPlanner planner(ActionSet::nao(), ihms(), exhaustive());
   FootState t_state{{1.0, 0.8, -M_PI / 2}, Foot::right, Context::t_posture, 0};

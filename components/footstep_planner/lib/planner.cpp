@@ -82,9 +82,9 @@ std::array<Pose2, 2> FootstepPlanner::standing_soles(const Pose2& centre) {
   return {geometry::compose(centre, {0, -kHalfSeparation, 0}), geometry::compose(centre, {0, kHalfSeparation, 0})};
 }
 
-bool FootstepPlanner::too_sparse(const FootprintSupport& s, double grow, double resolution) const {
+bool FootstepPlanner::too_sparse(const FootprintSupport& s, FootprintMargin grow, double resolution) const {
   if (!(options_.min_known_share > 0) || s.known == 0) return false;
-  const double cells = (limits_.foot.length + 2 * grow) * (limits_.foot.width + 2 * grow) / (resolution * resolution);
+  const double cells = (limits_.foot.length + 2 * grow.along) * (limits_.foot.width + 2 * grow.across) / (resolution * resolution);
   return s.known < options_.min_known_share * cells;
 }
 
@@ -254,9 +254,9 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
     return true;
   };
   auto support_at = [&](const Pose2& sole, Foot foot, const GridPose& at, double reference_z, double& z,
-                        std::string& bad, double grow) {
+                        std::string& bad, FootprintMargin grow) {
     FootprintSupport s;
-    auto* cached = cache && grow == options_.footprint_grow ? cache->find(at.ix, at.iy, at.bin, foot) : nullptr;
+    auto* cached = cache && grow == options_.planar_margin() ? cache->find(at.ix, at.iy, at.bin, foot) : nullptr;
     if (cached && cached->known_plus_one > 0) {
       s.top = cached->top, s.bottom = cached->bottom, s.known = cached->known_plus_one - 1;
     } else {
@@ -282,7 +282,7 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
     if (!place(tables.landing, grid, from.sole, swing, a.step, out.grid, landing))
       return fail([] { return std::string("outside the controller's limits on the state grid"); });
     double z = 0;
-    if (!support_at(landing, swing, out.grid, from.z, z, bad, options_.footprint_grow)) return fail([&] { return bad; });
+    if (!support_at(landing, swing, out.grid, from.z, z, bad, options_.planar_margin())) return fail([&] { return bad; });
     const double dz = z - from.z;
     if (dz < a.dz_min || dz > a.dz_max) return fail([&] { return "height difference " + fmt_cm(dz) + " (eq. 5.4)"; });
     const InverseHeightmap* ihm = ihms_.find({index, from.context, 0});

@@ -35,6 +35,7 @@ bool write_problem(const std::string& base, const TerrainMap& map, const Plannin
     << "walk_and_jump_heuristic " << o.walk_and_jump_heuristic << "\n"
     << "flatness " << o.flatness << "\n"
     << "footprint_margin " << o.footprint_grow << "\n"
+    << "planar_toe_heel_margin " << o.planar_toe_heel_grow << "\n"
     << "special_footprint_margin " << o.special_footprint_grow << "\n"
     << "height_change_footprint_margin " << o.height_change_footprint_grow << "\n"
     << "min_known_share " << o.min_known_share << "\n"
@@ -83,6 +84,7 @@ std::optional<PlanningProblem> read_problem(const std::string& path, std::string
     else if (key == "walk_and_jump_heuristic") in >> o.walk_and_jump_heuristic;
     else if (key == "flatness") in >> o.flatness;
     else if (key == "footprint_margin") in >> o.footprint_grow;
+    else if (key == "planar_toe_heel_margin") in >> o.planar_toe_heel_grow;
     else if (key == "special_footprint_margin") in >> o.special_footprint_grow;
     else if (key == "height_change_footprint_margin") in >> o.height_change_footprint_grow;
     else if (key == "min_known_share") in >> o.min_known_share;

@@ -244,8 +244,8 @@ bool row_span(const TerrainMap& map, int iy, double cx, double cy, double c, dou
 }  // namespace
 
 FootprintSupport footprint_support(const TerrainMap& map, const Pose2& sole, Foot foot, const EngineLimits& limits,
-                                   double grow, const TerrainIndex* index) {
-  const double hx = 0.5 * limits.foot.length + grow, hy = 0.5 * limits.foot.width + grow;
+                                   FootprintMargin grow, const TerrainIndex* index) {
+  const double hx = 0.5 * limits.foot.length + grow.along, hy = 0.5 * limits.foot.width + grow.across;
   const double c = std::cos(sole.theta), s = std::sin(sole.theta);
   const Eigen::Vector2d in_sole = limits.foot.centre(foot);   // rotated here: the search's hot path
   const double cx = sole.x + c * in_sole.x() - s * in_sole.y(), cy = sole.y + s * in_sole.x() + c * in_sole.y();

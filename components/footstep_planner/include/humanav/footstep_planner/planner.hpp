@@ -9,6 +9,7 @@
 #include <humanav/footstep_planner/ihm.hpp>
 #include <humanav/footstep_planner/terrain.hpp>
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <mutex>
@@ -23,6 +24,11 @@ struct PlannerOptions {
   int angle_bins = 72;              // 5 deg orientation bins
   double flatness = 0.008;          // max - min under a footprint (the engine tips beyond 1 cm)
   double footprint_grow = 0.004;    // m the footprint check looks beyond the sole
+  // ... beyond the toe and heel of a planar step's landing (at least footprint_grow): a foot lands
+  // up to 1 cm beyond its plan (slip, the estimate's error), and with 4 mm a toe planned on a tread
+  // ended at the next riser (clutter_steps seed 1: l_ankle touched it). Sideways, where the
+  // passage counts every centimetre, footprint_grow stays.
+  double planar_toe_heel_grow = 0.015;
   // ... for the lead and trail of a step-over / onto / down: they follow a T-step whose slip the
   // lead cannot make up beyond its 22 cm reach, and 4 mm let the lead's heel touch the bar's far
   // edge (clutter_bar: landings 3-6 mm short, a few degrees turned). 12 mm left no step-over over
@@ -43,6 +49,8 @@ struct PlannerOptions {
   HeuristicKind heuristic = HeuristicKind::dijkstra;
   double initial_epsilon = 8.0;     // ARA* suboptimality bound of the first search (thesis 5.5.1)
   double time_limit = 5.0;          // s; <= 0: search until epsilon = 1 is done
+  /// The margin of a planar step's landing (planar_toe_heel_grow, footprint_grow).
+  FootprintMargin planar_margin() const { return {std::max(footprint_grow, planar_toe_heel_grow), footprint_grow}; }
   double goal_position_tolerance = 0.05;  // m, robot centre
   double goal_yaw_tolerance = 0.35;       // rad
   bool stop_after_first = false;    // return the first solution (no improvement)
@@ -139,7 +147,7 @@ class FootstepPlanner {
   /// The same for feet standing apart: their footprints, and the standing body centred between them.
   std::optional<std::string> standing_problem(const TerrainMap& map, const StandingFeet& feet, double* z = nullptr) const;
   /// Whether the map knows too little of the footprint `s` (grown by `grow`) to judge it (min_known_share).
-  bool too_sparse(const FootprintSupport& s, double grow, double resolution) const;
+  bool too_sparse(const FootprintSupport& s, FootprintMargin grow, double resolution) const;
   static Pose2 centre_of(const FootState& s);
   /// The right and left soles of the robot standing with its centre at `centre` (5.3.1).
   static std::array<Pose2, 2> standing_soles(const Pose2& centre);

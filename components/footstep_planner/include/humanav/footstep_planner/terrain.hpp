@@ -91,8 +91,16 @@ class TerrainIndex {
   size_t at(int x, int y) const { return static_cast<size_t>(y) * (map_->width + 1) + x; }
 };
 
-/// Heights under the foot box of `foot` (EngineLimits::foot) at `sole`, grown by `grow` on each side.
+/// How far a footprint check looks beyond the sole: at the toe and heel (along) and at the sides.
+struct FootprintMargin {
+  double along = 0, across = 0;
+  FootprintMargin(double both) : along(both), across(both) {}   // NOLINT: a uniform margin reads as a number
+  FootprintMargin(double along_sole, double across_sole) : along(along_sole), across(across_sole) {}
+  bool operator==(const FootprintMargin& o) const { return along == o.along && across == o.across; }
+};
+
+/// Heights under the foot box of `foot` (EngineLimits::foot) at `sole`, grown by `grow`.
 FootprintSupport footprint_support(const TerrainMap& map, const Pose2& sole, Foot foot, const EngineLimits& limits,
-                                   double grow, const TerrainIndex* index = nullptr);
+                                   FootprintMargin grow, const TerrainIndex* index = nullptr);
 
 }  // namespace humanav::footstep_planner
