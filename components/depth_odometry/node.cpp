@@ -32,6 +32,8 @@ dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
   a.retry_correspondence_distance = p.get_in_range("gicp.retry_correspondence_distance", a.retry_correspondence_distance, 0.0, 1.0,
                                                    "m: a failed alignment runs again from this wide basin (0: no retry)");
   a.max_iterations = p.get_in_range("gicp.max_iterations", a.max_iterations, 1, 500, "GICP iterations");
+  a.transformation_epsilon = p.get_in_range("gicp.transformation_epsilon", a.transformation_epsilon, 1e-9, 0.01,
+                                             "m: GICP stops once an iteration moves the translation less (and the rotation less than 2e-4)");
   a.min_points = static_cast<size_t>(p.get_in_range("gicp.min_points", static_cast<int>(a.min_points), 20, 1000000,
                                                     "fewer points after filtering: fall back to odometry"));
   a.inlier_distance = p.get_in_range("gicp.inlier_distance", a.inlier_distance, 0.001, 0.5, "m, an aligned point this close overlaps");

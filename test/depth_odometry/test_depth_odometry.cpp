@@ -441,6 +441,8 @@ TEST(Aligner, PlanarStepKeepsTheGuessTiltAndFindsYaw) {
     auto source = aligner.prepare(moved, 0), target = aligner.prepare(scene, 0);
     const auto a = aligner.align(source, target, Pose3::Identity(), Eigen::Vector3d(1.2, 0, 0));
     ASSERT_TRUE(a.converged) << a.failure;
+    EXPECT_GE(a.iterations, 1);
+    EXPECT_LE(a.iterations, o.max_iterations);
     EXPECT_NEAR(humanav::geometry::yaw_of(a.transform), 2.0 * M_PI / 180, 0.2 * M_PI / 180) << "estimate_tilt " << tilt;
     const double tilt_found = std::acos(std::clamp(a.transform.linear()(2, 2), -1.0, 1.0));
     if (tilt)
@@ -456,6 +458,7 @@ TEST(Aligner, AGuessTooFarOffForTheCorrespondenceDistanceIsFoundByTheWideRetry) 
   // refuses it.
   const auto scene = cluttered_surface_cloud();
   const auto moved = seen_after(scene, pose_from_xyz_rpy(0, 0, 0, 0, 0, 10.0 * M_PI / 180));
+  int normal_basin_iterations = 0;
   for (double retry : {0.0, 0.2}) {
     dodo::AlignerOptions o;
     o.remove_ground = false;
@@ -466,10 +469,12 @@ TEST(Aligner, AGuessTooFarOffForTheCorrespondenceDistanceIsFoundByTheWideRetry) 
     const auto a = aligner.align(source, target, Pose3::Identity(), Eigen::Vector3d::Zero());
     if (retry == 0) {
       EXPECT_NE(a.failure, "") << "the normal basin already finds it: the test does not test the retry";
+      normal_basin_iterations = a.iterations;
       continue;
     }
     ASSERT_EQ(a.failure, "");
     EXPECT_TRUE(a.retried);
+    EXPECT_GT(a.iterations, normal_basin_iterations);   // the first run's, then the wide basin's and the refinement's
     EXPECT_NEAR(humanav::geometry::yaw_of(a.transform), 10.0 * M_PI / 180, 0.3 * M_PI / 180);
   }
 }

@@ -29,6 +29,7 @@ class ReusingGicp : public Gicp {
  public:
   Gicp::MatricesVectorPtr source_covariances() const { return input_covariances_; }
   Gicp::MatricesVectorPtr target_covariances() const { return target_covariances_; }
+  int iterations() const { return nr_iterations_; }
 
   void estimate_tilt(bool on) {
     if (on)
@@ -385,6 +386,7 @@ Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geo
   const geometry::Pose3 local_guess = to_local * guess * to_local.inverse();
   Cloud aligned;
   g.align(aligned, local_guess.matrix().cast<float>());
+  a.iterations = g.iterations();
   source.covariances = g.source_covariances();
   finish(aligned, *source_local, local_guess, to_local, a);
   // A turn in place that slipped leaves the guess several degrees off: points 1.5 m away then sit
@@ -394,14 +396,17 @@ Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geo
     Alignment wide;
     g.setMaxCorrespondenceDistance(options_.retry_correspondence_distance);
     g.align(aligned, local_guess.matrix().cast<float>());
+    wide.iterations = a.iterations + g.iterations();
     const Eigen::Matrix4f coarse = g.getFinalTransformation();
     g.setMaxCorrespondenceDistance(options_.max_correspondence_distance);
-    if (g.hasConverged()) g.align(aligned, coarse);
+    if (g.hasConverged()) g.align(aligned, coarse), wide.iterations += g.iterations();
     finish(aligned, *source_local, local_guess, to_local, wide);
     wide.retried = true;
+    const int iterations = wide.iterations;
     if (wide.failure.empty()) a = wide;
     else a.failure += "; again with " + std::to_string(static_cast<int>(100 * options_.retry_correspondence_distance)) +
                       " cm correspondences: " + wide.failure;
+    a.iterations = iterations;
   }
   a.seconds = thread_cpu_seconds() - t0;
   return a;

@@ -38,6 +38,7 @@ struct Summary {
   double depth_cm = NAN, depth_deg = NAN, odometry_cm = NAN, odometry_deg = NAN;
   double alignment_s = NAN, plain_s = NAN, heightmap_ms = NAN;
   double prepare_s = NAN, gicp_s = NAN, edges_s = NAN;   // medians of the alignment's parts
+  double gicp_iterations = NAN;                           // median of GICP's outer iterations per aligned stop
   int aligned = 0, fallbacks = 0, same_place = 0, edge_refined = 0, retried = 0, reanchored = 0;
   // RMS over the stops of the error of the motion since the previous stop: less at the mercy of
   // errors cancelling than the endpoint drift.
@@ -54,7 +55,7 @@ Summary summarise(const ClutterDriftResult& r) {
   s.depth_deg = kDeg * humanav::bench::yaw_error(last, last.estimate) / metres;
   s.odometry_cm = 100 * humanav::bench::xy_error(last, last.odometry) / metres;
   s.odometry_deg = kDeg * humanav::bench::yaw_error(last, last.odometry) / metres;
-  std::vector<double> align, plain, map, prepare, gicp, edges;
+  std::vector<double> align, plain, map, prepare, gicp, edges, iterations;
   for (size_t i = 1; i < r.stops.size(); ++i) {
     const auto& st = r.stops[i];
     if (st.same_place) {   // nothing aligned: neither a fallback nor an alignment time
@@ -65,6 +66,7 @@ Summary summarise(const ClutterDriftResult& r) {
     prepare.push_back(st.prepare_s);
     gicp.push_back(st.gicp_s);
     edges.push_back(st.edges_s);
+    if (st.gicp_iterations > 0) iterations.push_back(st.gicp_iterations);
     if (st.plain_alignment_s > 0) plain.push_back(st.plain_alignment_s);
     st.aligned ? ++s.aligned : ++s.fallbacks;
     s.edge_refined += st.edge_refined;
@@ -83,6 +85,7 @@ Summary summarise(const ClutterDriftResult& r) {
   s.prepare_s = median(prepare);
   s.gicp_s = median(gicp);
   s.edges_s = median(edges);
+  s.gicp_iterations = median(iterations);
   s.plain_s = median(plain);
   s.heightmap_ms = median(map);
   return s;
@@ -129,6 +132,7 @@ void print_table(const ClutterDriftResult& r, const Summary& s) {
   std::printf("%-34s %10.2f\n", "depth step xy error RMS cm", s.step_xy_rms_cm);
   std::printf("%-34s %10.3f %10s %10.2f\n", "alignment s (median)", s.alignment_s, "<= 0.1", 0.41);
   std::printf("%-34s %10.3f / %.3f / %.3f\n", "  of it: prepare / GICP / edges s", s.prepare_s, s.gicp_s, s.edges_s);
+  std::printf("%-34s %10.1f\n", "  GICP iterations (median)", s.gicp_iterations);
   std::printf("%-34s %10.3f\n", "plain GICP on raw clouds s (median)", s.plain_s);
   std::printf("%-34s %10.1f\n", "speed-up over plain GICP (ratio)", s.ratio());
   std::printf("%-34s %10.2f %10s %10.0f\n", "heightmap update ms (median)", s.heightmap_ms, "<= 20", 70.0);
@@ -163,6 +167,7 @@ void write_json(const ClutterDriftResult& r, const Summary& s, const humanav::be
       << "  \"alignment_prepare_s_median\": " << num(s.prepare_s) << ",\n"
       << "  \"alignment_gicp_s_median\": " << num(s.gicp_s) << ",\n"
       << "  \"alignment_height_edges_s_median\": " << num(s.edges_s) << ",\n"
+      << "  \"gicp_iterations_median\": " << num(s.gicp_iterations) << ",\n"
       << "  \"plain_gicp_alignment_s_median\": " << num(s.plain_s) << ",\n"
       << "  \"alignment_speed_ratio\": " << num(s.ratio()) << ",\n"
       << "  \"heightmap_update_ms_median\": " << num(s.heightmap_ms) << ",\n"
@@ -249,6 +254,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", options.seed, "simulation seed (robot errors, slip, sensor noise)");
   app.add_option("--output", output, "JSON path; the PNGs go beside it");
   app.add_option("--voxel", options.depth.aligner.voxel_size, "depth_odometry voxel size (m)");
+  app.add_option("--transformation-epsilon", options.depth.aligner.transformation_epsilon,
+                 "GICP stops when an iteration moves the translation less than this (m; AlignerOptions::transformation_epsilon)");
+  app.add_option("--max-iterations", options.depth.aligner.max_iterations, "GICP's outer iterations at most (AlignerOptions::max_iterations)");
   app.add_option("--resolution", options.heightmap_resolution, "heightmap resolution (m)");
   app.add_flag("--no-plain", no_plain, "skip the plain-GICP baseline");
   app.add_option("--degeneracy-ratio", options.depth.aligner.degeneracy_ratio, "degeneracy-aware remapping threshold (0: off)");

@@ -225,6 +225,7 @@ class Course {
     s.prepare_s = step.prepare_seconds;
     s.gicp_s = step.alignment.seconds + step.other_alignment_seconds;
     s.edges_s = step.edges.seconds;
+    s.gicp_iterations = step.alignment.iterations;
     s.alignment_s = s.prepare_s + s.gicp_s + s.edges_s;
     s.edge_refined = !step.edge_refinement.isZero();
     s.retried = step.aligned && step.alignment.retried;

@@ -40,6 +40,7 @@ struct Stop {
   std::string fallback;
   double alignment_s = 0;                  // ground removal + thinning + GICP (+ height edges)
   double prepare_s = 0, gicp_s = 0, edges_s = 0;   // its parts: ground removal and thinning, GICP runs with their checks, height edges
+  int gicp_iterations = 0;                 // GICP's outer iterations of the kept alignment (0: none ran)
   bool edge_refined = false;               // the height edges moved the estimate
   bool retried = false;                    // aligned by the wide-basin retry (AlignerOptions::retry_correspondence_distance)
   bool reanchored = false;                 // aligned to the last cloud before a fallback (DepthOdometryOptions::reanchor_stops)

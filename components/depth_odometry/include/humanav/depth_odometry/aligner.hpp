@@ -33,7 +33,11 @@ struct AlignerOptions {
   double max_correspondence_distance = 0.08; // m
   double retry_correspondence_distance = 0.2; // m: a failed alignment runs again from this wide basin (0: off)
   int max_iterations = 40;
-  double transformation_epsilon = 1e-6;
+  // m: GICP's outer loop stops once an iteration moves the translation less than this (and the
+  // rotation matrix less than rotation_epsilon). 1e-6 ran to 14-38 iterations (median per seed
+  // of the drift bench) for micrometre moves, 0.08-0.11 s per alignment; 1e-5 stops after 5-7 at
+  // the same per-stop errors (docs/depth_odometry.md, "Results").
+  double transformation_epsilon = 1e-5;
   double rotation_epsilon = 2e-4;
   double gradient_tolerance = 1e-2;          // PCL's inner BFGS stop (translation and rotation gradient)
   size_t min_points = 150;                   // fewer after filtering: not enough structure to align
@@ -76,6 +80,7 @@ struct Alignment {
   double overlap = 0;                        // fraction of aligned source points within inlier_distance
   double inlier_rms = 0;                     // m, their RMS distance
   double seconds = 0;                        // thread CPU time of the alignment
+  int iterations = 0;                        // GICP's outer (correspondence) iterations, all runs of this alignment
   int degenerate_directions = 0;             // of x, y, z, yaw: kept at the guess (degeneracy_ratio)
   bool retried = false;                      // the result of the wide-basin retry (retry_correspondence_distance)
   // The point-to-plane information of x, y and yaw at the solution (left increment about the
