@@ -186,6 +186,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-goal-heading", no_goal_heading, "h without the turn to the goal's heading (comparison)");
   app.add_flag("--eager-collision-checks", eager, "IHM tests when successors are generated (the baseline of lazy checks)");
   app.add_flag("--body-aware-heuristic", body_aware, "the Dijkstra heuristic over (cell, heading) where the body core fits");
+  PlannerOptions base;
+  app.add_option("--planar-toe-heel-margin", base.planar_toe_heel_grow,
+                 "m a planar step's footprint check looks beyond its toe and heel (PlannerOptions::planar_toe_heel_grow)");
   double passage_width = 0;
   app.add_option("--passage", passage_width,
                  "only the clutter course's passage (start 0.6 m before it, goal beyond), slot widened to this width (m; 0.22: the world's)");
@@ -194,7 +197,6 @@ int main(int argc, char** argv) {
   std::string note;
   const IhmSet ihms = load_or_generate_ihms(cache_dir + "/ihm_v3.bin", &note);
   std::cout << note << "\n";
-  PlannerOptions base;
   base.time_limit = long_limit;
   if (passage_width > 0) {   // the narrow passage of components/sim/worlds/clutter_course.yaml
     const TerrainMap map = worlds::clutter_passage_map(passage_width);
