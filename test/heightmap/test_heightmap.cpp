@@ -120,6 +120,29 @@ TEST(HeightFilter, ARayPassingUnderAStaleSurfaceClearsIt) {
   EXPECT_FLOAT_EQ(observe(o, true).second, 0.06f);
 }
 
+TEST(HeightFilter, ALongRayClearsStaleSurfacesNearAndFarAlongItAndKeepsTheFloor) {
+  // A raised view's ray, 3 m from a floor point back to its camera (0.45 m up), over known floor
+  // all the way: it passes 6 cm under a stale top 0.2 m from the point and 4.5 cm under another
+  // 1.9 m from it, many tiles apart (the tile bounds must not skip either), and clears both; the
+  // floor it passes over stays. A tall box aside keeps the highest known surface above the ray.
+  hm::HeightFilterOptions o = small_map();
+  o.limit = {-3, -1, 1, 1};
+  o.free_space_stride = 1;
+  hm::HeightFilter f(o);
+  Cloud first = points({{0.205f, 0.005f, 0.09f}, {-1.495f, 0.005f, 0.33f}, {0.505f, 0.505f, 0.6f}});
+  std::vector<float> ranges(first.size(), 1.0f);
+  for (float x = -2.495f; x < 0.45f; x += 0.05f)
+    if (std::abs(x - 0.205f) > 0.01f && std::abs(x + 1.495f) > 0.01f) first.push_back(pcl::PointXYZ(x, 0.005f, 0.0f)), ranges.push_back(1.0f);
+  f.insert(first, ranges);
+  const hm::Viewpoints camera{{Eigen::Vector3f(-2.595f, 0.005f, 0.45f), Eigen::Vector3f(-2.595f, 0.005f, 0.45f)}, 0};
+  const auto s = f.insert(points({{0.405f, 0.005f, 0.0f}}), {3.0f}, 0, &camera);
+  EXPECT_EQ(s.cells_cleared, 2u);
+  EXPECT_FALSE(f.grid().height_at(0.205, 0.005).has_value());
+  EXPECT_FALSE(f.grid().height_at(-1.495, 0.005).has_value());
+  EXPECT_FLOAT_EQ(*f.grid().height_at(-0.995, 0.005), 0.0f);
+  EXPECT_FLOAT_EQ(*f.grid().height_at(0.505, 0.505), 0.6f);
+}
+
 TEST(HeightFilter, RaysFarUnderAnOverhangOrEndingOnAFaceClearNothing) {
   hm::HeightFilterOptions o = small_map();
   o.free_space_stride = 1;

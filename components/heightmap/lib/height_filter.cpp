@@ -66,6 +66,31 @@ void HeightFilter::grow_to(double xmin, double ymin, double xmax, double ymax) {
   grid_ = std::move(g);
   scratch_.assign(grid_.cells(), kNone);
   scratch_range_.assign(grid_.cells(), 0.f);
+  rebuild_tile_tops();
+}
+
+void HeightFilter::rebuild_tile_tops() {
+  tiles_x_ = (grid_.width + kTile - 1) / kTile, tiles_y_ = (grid_.height + kTile - 1) / kTile;
+  tile_top_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, -std::numeric_limits<float>::infinity());
+  for (size_t c = 0; c < grid_.cells(); ++c)
+    if (grid_.known(c)) raise_tile_top(c);
+}
+
+void HeightFilter::raise_tile_top(size_t cell) {
+  const int x = static_cast<int>(cell % grid_.width), y = static_cast<int>(cell / grid_.width);
+  float& top = tile_top_[static_cast<size_t>(y / kTile) * tiles_x_ + x / kTile];
+  top = std::max(top, grid_.heights[cell]);
+}
+
+std::optional<float> HeightFilter::tile_top_between(float x0, float y0, float x1, float y1) const {
+  const int cx0 = grid_.column_of(x0), cy0 = grid_.row_of(y0), cx1 = grid_.column_of(x1), cy1 = grid_.row_of(y1);
+  if (!grid_.contains(cx0, cy0) || !grid_.contains(cx1, cy1)) return std::nullopt;
+  const int tx0 = std::min(cx0, cx1) / kTile, tx1 = std::max(cx0, cx1) / kTile;
+  const int ty0 = std::min(cy0, cy1) / kTile, ty1 = std::max(cy0, cy1) / kTile;
+  float top = -std::numeric_limits<float>::infinity();
+  for (int ty = ty0; ty <= ty1; ++ty)
+    for (int tx = tx0; tx <= tx1; ++tx) top = std::max(top, tile_top_[static_cast<size_t>(ty) * tiles_x_ + tx]);
+  return top;
 }
 
 /// +1: z is a surface above the belief N(h, var_h), -1: below it, 0: the same surface (surface_gap).
@@ -89,20 +114,36 @@ void HeightFilter::clear_free_space(const pcl::PointCloud<pcl::PointXYZ>& points
     if (!(horizontal > skip)) continue;
     const Eigen::Vector2f along = d.head<2>() / horizontal;
     const float rise = d.z() / horizontal;
-    for (float t = skip; t < horizontal; t += step) {
+    // In runs of half a tile: a run whose tiles hold nothing margin above the ray's lowest point
+    // in it is passed in one test; a run with an end off the grid is walked cell by cell (it stops there).
+    constexpr int kRun = kTile / 2;
+    for (float t = skip; t < horizontal; t += kRun * step) {
       const float z = p.z() + rise * t;
       if (z + margin >= highest_) break;   // no known surface is that far above the ray
-      const int cx = grid_.column_of(p.x() + along.x() * t), cy = grid_.row_of(p.y() + along.y() * t);
-      if (cx < 0 || cy < 0 || cx >= grid_.width || cy >= grid_.height) break;
-      const size_t c = grid_.index(cx, cy);
-      if (!grid_.known(c)) continue;
-      const float below = grid_.heights[c] - z;
-      if (below < band && below > std::max(margin, 3 * std::sqrt(grid_.variances[c]))) {
-        grid_.heights[c] = kNone;
-        grid_.variances[c] = kNone;
-        --known_;
-        ++s.cells_cleared;
+      const float t_end = std::min(t + (kRun - 1) * step, horizontal);
+      const auto top = tile_top_between(p.x() + along.x() * t, p.y() + along.y() * t, p.x() + along.x() * t_end,
+                                        p.y() + along.y() * t_end);
+      if (top && *top < std::min(z, p.z() + rise * t_end) + margin) continue;
+      bool off_grid = false;
+      for (int k = 0; k < kRun && !off_grid; ++k) {
+        const float tk = t + static_cast<float>(k) * step;
+        if (!(tk < horizontal)) break;
+        const float zk = p.z() + rise * tk;
+        if (zk + margin >= highest_) break;
+        const int cx = grid_.column_of(p.x() + along.x() * tk), cy = grid_.row_of(p.y() + along.y() * tk);
+        off_grid = !grid_.contains(cx, cy);
+        if (off_grid) break;
+        const size_t c = grid_.index(cx, cy);
+        if (!grid_.known(c)) continue;
+        const float below = grid_.heights[c] - zk;
+        if (below < band && below > std::max(margin, 3 * std::sqrt(grid_.variances[c]))) {
+          grid_.heights[c] = kNone;
+          grid_.variances[c] = kNone;
+          --known_;
+          ++s.cells_cleared;
+        }
       }
+      if (off_grid) break;
     }
   }
 }
@@ -155,6 +196,7 @@ InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, c
       grid_.heights[c] = static_cast<float>(z);
       grid_.variances[c] = static_cast<float>(var_z);
       highest_ = std::max(highest_, grid_.heights[c]);
+      raise_tile_top(c);
       ++s.cells_new;
       ++known_;
       continue;
@@ -164,6 +206,7 @@ InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, c
       grid_.heights[c] = static_cast<float>(z);
       grid_.variances[c] = static_cast<float>(var_z);
       highest_ = std::max(highest_, grid_.heights[c]);
+      raise_tile_top(c);
       ++s.cells_raised;
       continue;
     } else if (side < 0) {
@@ -172,6 +215,7 @@ InsertStats HeightFilter::insert(const pcl::PointCloud<pcl::PointXYZ>& points, c
     }
     grid_.heights[c] = static_cast<float>((var_z * h + var_c * z) / (var_c + var_z));   // (5.2)
     grid_.variances[c] = static_cast<float>(var_z * var_c / (var_c + var_z));          // (5.3)
+    raise_tile_top(c);
   }
   s.cells_updated = touched_.size();
   s.seconds = thread_cpu_seconds() - t0;

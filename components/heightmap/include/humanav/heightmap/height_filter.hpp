@@ -21,6 +21,7 @@
 #include <array>
 #include <limits>
 #include <string>
+#include <optional>
 #include <vector>
 
 namespace humanav::heightmap {
@@ -102,6 +103,11 @@ class HeightFilter {
   int other_surface(double h, double var_h, double z, double var_z) const;
   void clear_free_space(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<char>& usable, const Viewpoints& from,
                         InsertStats& s);
+  void rebuild_tile_tops();
+  void raise_tile_top(size_t cell);
+  /// An upper bound of the known heights in the tiles that the cells at (x0, y0) and (x1, y1) span
+  /// (at most 2 x 2 tiles: the points are less than a tile apart); nullopt when one is off the grid.
+  std::optional<float> tile_top_between(float x0, float y0, float x1, float y1) const;
 
   HeightFilterOptions options_;
   grid::HeightGrid grid_;
@@ -111,6 +117,12 @@ class HeightFilter {
   std::vector<float> walked_at_;      // per cell: the path length when it was last updated
   size_t known_ = 0;
   float highest_ = -std::numeric_limits<float>::infinity();   // the highest height ever set: rays above it clear nothing
+  // Per kTile x kTile cells, an upper bound of their known heights (raised on every write, not
+  // lowered): a ray walked back toward its camera skips the tiles it passes over in one test
+  // instead of reading each cell (raised views see 2-3 m far, rays of 500+ cells).
+  static constexpr int kTile = 16;
+  int tiles_x_ = 0, tiles_y_ = 0;
+  std::vector<float> tile_top_;
 };
 
 }  // namespace humanav::heightmap
