@@ -27,6 +27,8 @@ dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
   auto& a = o.aligner;
   a.remove_ground = p.get("gicp.remove_ground", a.remove_ground, "remove the ground plane before GICP (thesis 5.1)");
   a.voxel_size = p.get_in_range("gicp.voxel_size", a.voxel_size, 0.0, 0.5, "m, voxel grid thinning (0: none)");
+  a.max_points = static_cast<size_t>(p.get_in_range("gicp.max_points", static_cast<int>(a.max_points), 0, 1000000,
+                                                    "after thinning at most this many points, drawn at random (0: all)"));
   a.k_correspondences = p.get_in_range("gicp.k_correspondences", a.k_correspondences, 5, 100, "neighbours per covariance");
   a.max_correspondence_distance = p.get_in_range("gicp.max_correspondence_distance", a.max_correspondence_distance, 0.005, 1.0, "m");
   a.retry_correspondence_distance = p.get_in_range("gicp.retry_correspondence_distance", a.retry_correspondence_distance, 0.0, 1.0,

@@ -221,6 +221,10 @@ nav::FootstepExecutorOptions read_footstep_options(humanav::runtime::Params& p) 
   o.view_yaw = deg * p.get_in_range("footsteps.view_yaw_deg", o.view_yaw / deg, 1.0, 80.0, "head yaw of the two views, +- (thesis 5.5: 17)");
   o.head_pitch = deg * p.get_in_range("footsteps.head_pitch_deg", o.head_pitch / deg, -38.0, 29.0,
                                       "HeadPitch of the views (the RGB-D mount adds 30: thesis 5.5 50 down)");
+  o.near_views = p.get("footsteps.near_views", o.near_views,
+                        "a second pair of views at near_head_pitch_deg at every stop, for the heightmap near the feet");
+  o.near_head_pitch = deg * p.get_in_range("footsteps.near_head_pitch_deg", o.near_head_pitch / deg, -38.0, 29.0,
+                                           "HeadPitch of the near views (+ 30: 50 down, thesis 5.5)");
   o.max_look_yaw = deg * p.get_in_range("footsteps.max_look_yaw_deg", o.max_look_yaw / deg, 0.0, 80.0,
                                         "the views' centre turns this far toward the next unknown area");
   o.max_travel_look_yaw = deg * p.get_in_range("footsteps.max_travel_look_yaw_deg", o.max_travel_look_yaw / deg, 0.0, 100.0,

@@ -73,6 +73,23 @@ TEST_F(Fixture, OneCombinedCloudPerStopOnceBothViewsArrived) {
   EXPECT_LT((again[0].estimate.translation() - steps[0].estimate.translation()).norm(), 1e-9);
 }
 
+TEST_F(Fixture, APairAtAnotherPitchRightAfterIsASamePlaceCloudAtOnce) {
+  // The navigator's near views: a pair 35 deg down (aligned), then at once a pair 50 deg down at
+  // the same stop, for the map alone; the same look again at once is still refused.
+  dodo::DepthOdometry d(model);
+  feeder.head_pitch = 5 * M_PI / 180;
+  ASSERT_EQ(stop(d, kSecond, test::cluttered_world(), standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
+  feeder.head_pitch = 20 * M_PI / 180;   // its views 0.9 and 1.6 s after the first pair's cloud (repeat_after_s: 2 s)
+  const auto near = stop(d, 2610 * kSecond / 1000, test::cluttered_world(), standing(0, 0, 0), standing(0, 0, 0));
+  ASSERT_EQ(near.size(), 1u);
+  EXPECT_TRUE(near[0].same_place);
+  EXPECT_FALSE(near[0].aligned);
+  std::vector<std::string> notes;
+  EXPECT_TRUE(stop(d, 4220 * kSecond / 1000, test::cluttered_world(), standing(0, 0, 0), standing(0, 0, 0), &notes).empty());
+  EXPECT_NE(notes.front().find("already gave"), std::string::npos) << notes.front();
+  feeder.head_pitch = 20 * M_PI / 180;
+}
+
 TEST_F(Fixture, TheViewsMayTurnTowardUnknownTerrain) {
   feeder.centre_yaw = 30 * M_PI / 180;   // views at 47 and 13 deg: a pair about a turned centre
   dodo::DepthOdometry d(model);

@@ -149,6 +149,28 @@ nav::GoalSpec goal_at(double x, double y = 0, uint32_t id = 1) {
 
 }  // namespace
 
+TEST(FootstepExecutor, TheNearViewsLookRightAndLeftAgainLowerBeforeThePlanIsAskedFor) {
+  // near_views (off by default): views 35 deg down for depth_odometry, then 50 deg down for the
+  // floor before the feet; the plan is asked for after the second pair.
+  nav::FootstepExecutorOptions o;
+  o.head_pitch = 5 * M_PI / 180;
+  o.near_views = true;
+  Harness h(o);
+  h.handle(h.executor.on_goal(goal_at(0.4)));
+  h.run(5.0);
+  EXPECT_TRUE(h.requests.empty()) << "no plan between the two pairs";
+  h.run(3.0);
+  ASSERT_EQ(h.heads.size(), 5u);
+  EXPECT_NEAR(h.heads[0].pitch, o.head_pitch, 1e-9);
+  EXPECT_NEAR(h.heads[1].pitch, o.head_pitch, 1e-9);
+  EXPECT_NEAR(h.heads[2].yaw, -17 * M_PI / 180, 1e-9);
+  EXPECT_NEAR(h.heads[2].pitch, o.near_head_pitch, 1e-9);
+  EXPECT_NEAR(h.heads[3].yaw, 17 * M_PI / 180, 1e-9);
+  EXPECT_NEAR(h.heads[3].pitch, o.near_head_pitch, 1e-9);
+  EXPECT_NEAR(h.heads[4].yaw, 0, 1e-9);
+  ASSERT_EQ(h.requests.size(), 1u);
+}
+
 TEST(FootstepExecutor, LooksLeftAndRightBeforeAskingForAPlan) {
   Harness h;
   h.handle(h.executor.on_goal(goal_at(0.4)));

@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <pcl/filters/extract_indices.h>
 #include <pcl/common/transforms.h>
+#include <pcl/filters/random_sample.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/registration/gicp.h>
 #include <pcl/search/kdtree.h>
@@ -147,6 +148,7 @@ std::string validate(const AlignerOptions& o) {
   if (o.k_correspondences < 5 || o.k_correspondences > 100) return "k_correspondences must be in [5, 100]";
   if (!(o.max_correspondence_distance > 0)) return "max_correspondence_distance must be positive";
   if (!(o.retry_correspondence_distance >= 0)) return "retry_correspondence_distance must be >= 0 (0: no retry)";
+  if (o.max_points > 0 && o.max_points < o.min_points) return "max_points must be 0 (all) or at least min_points";
   if (o.max_iterations < 1) return "max_iterations must be >= 1";
   if (!(o.transformation_epsilon > 0) || !(o.rotation_epsilon > 0)) return "epsilons must be positive";
   if (o.min_points < static_cast<size_t>(o.k_correspondences)) return "min_points must be >= k_correspondences";
@@ -178,6 +180,20 @@ Aligner::~Aligner() = default;
 Aligner::Aligner(Aligner&&) noexcept = default;
 Aligner& Aligner::operator=(Aligner&&) noexcept = default;
 
+namespace {
+
+Cloud::Ptr thinned(const Cloud::Ptr& cloud, double voxel) {
+  if (!(voxel > 0) || cloud->empty()) return cloud;
+  pcl::VoxelGrid<pcl::PointXYZ> grid;
+  grid.setLeafSize(static_cast<float>(voxel), static_cast<float>(voxel), static_cast<float>(voxel));
+  grid.setInputCloud(cloud);
+  Cloud::Ptr out(new Cloud);
+  grid.filter(*out);
+  return out;
+}
+
+}  // namespace
+
 PreparedCloud Aligner::prepare(const Cloud& cloud, double floor_height) const {
   PreparedCloud p;
   p.input_points = cloud.size();
@@ -196,15 +212,15 @@ PreparedCloud Aligner::prepare(const Cloud& cloud, double floor_height) const {
   } else {
     *rest = cloud;
   }
-  if (options_.voxel_size > 0 && !rest->empty()) {
-    pcl::VoxelGrid<pcl::PointXYZ> grid;
-    grid.setLeafSize(static_cast<float>(options_.voxel_size), static_cast<float>(options_.voxel_size),
-                     static_cast<float>(options_.voxel_size));
-    grid.setInputCloud(rest);
-    p.points.reset(new Cloud);
-    grid.filter(*p.points);
-  } else {
-    p.points = rest;
+  p.points = thinned(rest, options_.voxel_size);
+  if (options_.max_points > 0 && p.points->size() > options_.max_points) {
+    pcl::RandomSample<pcl::PointXYZ> sample;
+    sample.setSample(static_cast<unsigned int>(options_.max_points));
+    sample.setSeed(1);
+    sample.setInputCloud(p.points);
+    Cloud::Ptr fewer(new Cloud);
+    sample.filter(*fewer);
+    p.points = fewer;
   }
   p.points->is_dense = true;
   return p;

@@ -151,7 +151,10 @@ CloudResult ViewCollector::add_cloud(int64_t stamp_ns, const std::string& frame,
   }
   const geometry::Pose3 torso = *torso_.at(stamp_ns);
   const bool repeat = last_combined_torso_ && same_place(*last_combined_torso_, torso);
-  if (repeat && stamp_ns < last_combined_ns_ + static_cast<int64_t>(options_.repeat_after_s * 1e9)) {
+  // A pair at another pitch right after (the navigator's near views, 50 deg down after 35) is new
+  // terrain for the heightmap: it forms a same-place cloud at once.
+  const bool same_look = options_.same_angle((*joints_.at(stamp_ns))[head_pitch_var_], last_combined_pitch_);
+  if (repeat && same_look && stamp_ns < last_combined_ns_ + static_cast<int64_t>(options_.repeat_after_s * 1e9)) {
     r.not_used = "this stop already gave its combined cloud";
     return r;
   }
@@ -173,6 +176,7 @@ CloudResult ViewCollector::add_cloud(int64_t stamp_ns, const std::string& frame,
     r.combined->same_place = repeat;
     last_combined_torso_ = torso;
     last_combined_ns_ = stamp_ns;
+    last_combined_pitch_ = view->head_pitch;
     candidates_.clear();
     ++combined_count_;
     return r;

@@ -48,6 +48,8 @@ std::string validate(const FootstepExecutorOptions& o) {
   if (!(o.separation > 0.08 && o.separation < 0.2)) return "separation must be in (0.08, 0.2) m";
   if (!(o.waypoint_distance >= 0)) return "waypoint_distance must be >= 0";
   if (o.max_plan_failures < 1) return "max_plan_failures must be >= 1";
+  if (!(o.near_head_pitch >= -38.5 * M_PI / 180 && o.near_head_pitch <= 29.5 * M_PI / 180))
+    return "near_head_pitch must be within the head's range [-38.5, 29.5] deg";
   if (!(o.raised_head_pitch >= -38.5 * M_PI / 180 && o.raised_head_pitch <= o.head_pitch))
     return "raised_head_pitch must be within the head's range (>= -38.5 deg) and not below head_pitch";
   if (!(o.raise_above > 0) || !(o.raise_reach >= 0)) return "raise_above must be positive and raise_reach >= 0";
@@ -82,6 +84,21 @@ ExecutorOutput FootstepExecutor::fail(const std::string& why, ExecutorOutput out
 }
 
 HeadCommand FootstepExecutor::head(double yaw, double seconds) { return {++command_id_, yaw, look_pitch_, seconds}; }
+
+// Stand (settle), look left, hold, sweep right, hold; with near views tilt down there, hold,
+// sweep left, hold; look back at the centre.
+std::vector<LookMotion> FootstepExecutor::look_motions() const {
+  const auto& o = options_;
+  const double left = look_yaw_ + o.view_yaw, right = look_yaw_ - o.view_yaw;
+  std::vector<LookMotion> m{{o.settle_s, left, look_pitch_, o.turn_s}};
+  m.push_back({m.back().at + o.turn_s + o.hold_s, right, look_pitch_, o.sweep_s});
+  if (o.near_views) {
+    m.push_back({m.back().at + o.sweep_s + o.hold_s, right, o.near_head_pitch, o.turn_s});
+    m.push_back({m.back().at + o.turn_s + o.hold_s, left, o.near_head_pitch, o.sweep_s});
+  }
+  m.push_back({m.back().at + m.back().seconds + o.hold_s, look_yaw_, look_pitch_, o.return_s});
+  return m;
+}
 
 ExecutorOutput FootstepExecutor::on_goal(const GoalSpec& goal, const std::string& invalid) {
   goal_ = goal;
@@ -178,22 +195,24 @@ ExecutorOutput FootstepExecutor::tick(int64_t now_ns) {
   const auto& o = options_;
   switch (phase_) {
     case Phase::looking: {
-      // Stand (settle), look left, hold, sweep right, hold, look back at the centre.
-      const double t_left = o.settle_s, t_right = t_left + o.turn_s + o.hold_s, t_back = t_right + o.sweep_s + o.hold_s;
-      if (look_stage_ == 0 && in_phase >= t_left) out.head = head(look_yaw_ + o.view_yaw, o.turn_s), look_stage_ = 1;
-      else if (look_stage_ == 1 && in_phase >= t_right) out.head = head(look_yaw_ - o.view_yaw, o.sweep_s), look_stage_ = 2;
-      else if (look_stage_ == 2 && in_phase >= t_back) out.head = head(look_yaw_, o.return_s), look_stage_ = 3;
-      else if (look_stage_ == 3 && in_phase >= t_back + o.return_s) {
+      const auto motions = look_motions();
+      const size_t stage = static_cast<size_t>(look_stage_);
+      if (stage < motions.size() && in_phase >= motions[stage].at) {
+        const LookMotion& m = motions[stage];
+        out.head = HeadCommand{++command_id_, m.yaw, m.pitch, m.seconds};
+        ++look_stage_;
+      } else if (stage == motions.size() && in_phase >= motions.back().at + motions.back().seconds) {
         phase_ = Phase::awaiting_update;
-        look_stage_ = 4;
       }
       return out;
     }
     case Phase::awaiting_update: {
-      // The combined cloud of this stop is stamped within it; the heightmap integrates it after.
-      const int64_t stop_start = phase_since_ns_;
-      const bool measured = measurement_ns_ > stop_start && map_ns_ >= measurement_ns_;
-      const double waited = in_phase - (o.settle_s + o.turn_s + 2 * o.hold_s + o.sweep_s + o.return_s);
+      // The stop's last combined cloud is stamped at its last view, after that view's motion
+      // began; the heightmap integrates it after depth_odometry's pose for it.
+      const auto motions = look_motions();
+      const int64_t last_view = phase_since_ns_ + static_cast<int64_t>(1e9 * motions[motions.size() - 2].at);
+      const bool measured = measurement_ns_ >= last_view && map_ns_ >= measurement_ns_;
+      const double waited = in_phase - (motions.back().at + motions.back().seconds);
       if (!measured && waited < o.update_timeout_s) return out;
       if (!measured)
         out.notes.push_back("no depth_odometry pose and heightmap from the views of this stop within " +

@@ -39,6 +39,7 @@ struct Summary {
   double alignment_s = NAN, plain_s = NAN, heightmap_ms = NAN;
   double prepare_s = NAN, gicp_s = NAN, edges_s = NAN;   // medians of the alignment's parts
   double gicp_iterations = NAN;                           // median of GICP's outer iterations per aligned stop
+  double gicp_points = NAN;                               // median of the points GICP aligned (ground removed, thinned)
   int aligned = 0, fallbacks = 0, same_place = 0, edge_refined = 0, retried = 0, reanchored = 0;
   // RMS over the stops of the error of the motion since the previous stop: less at the mercy of
   // errors cancelling than the endpoint drift.
@@ -55,7 +56,7 @@ Summary summarise(const ClutterDriftResult& r) {
   s.depth_deg = kDeg * humanav::bench::yaw_error(last, last.estimate) / metres;
   s.odometry_cm = 100 * humanav::bench::xy_error(last, last.odometry) / metres;
   s.odometry_deg = kDeg * humanav::bench::yaw_error(last, last.odometry) / metres;
-  std::vector<double> align, plain, map, prepare, gicp, edges, iterations;
+  std::vector<double> align, plain, map, prepare, gicp, edges, iterations, points;
   for (size_t i = 1; i < r.stops.size(); ++i) {
     const auto& st = r.stops[i];
     if (st.same_place) {   // nothing aligned: neither a fallback nor an alignment time
@@ -67,6 +68,7 @@ Summary summarise(const ClutterDriftResult& r) {
     gicp.push_back(st.gicp_s);
     edges.push_back(st.edges_s);
     if (st.gicp_iterations > 0) iterations.push_back(st.gicp_iterations);
+    points.push_back(static_cast<double>(st.aligned_points));
     if (st.plain_alignment_s > 0) plain.push_back(st.plain_alignment_s);
     st.aligned ? ++s.aligned : ++s.fallbacks;
     s.edge_refined += st.edge_refined;
@@ -74,18 +76,23 @@ Summary summarise(const ClutterDriftResult& r) {
     s.reanchored += st.reanchored;
   }
   for (const auto& st : r.stops) map.push_back(st.heightmap_ms);
+  // Over the stops that moved: a same-place stop (the near views, a look again) adds a zero.
   double yaw2 = 0, xy2 = 0;
+  size_t moved = 0;
   for (size_t i = 1; i < r.stops.size(); ++i) {
+    if (r.stops[i].same_place) continue;
     yaw2 += std::pow(step_yaw_error(r, i, &Stop::estimate), 2);
     xy2 += step_position_error(r, i, &Stop::estimate).head<2>().squaredNorm();
+    ++moved;
   }
-  s.step_yaw_rms_deg = std::sqrt(yaw2 / static_cast<double>(r.stops.size() - 1));
-  s.step_xy_rms_cm = std::sqrt(xy2 / static_cast<double>(r.stops.size() - 1));
+  s.step_yaw_rms_deg = std::sqrt(yaw2 / static_cast<double>(std::max<size_t>(moved, 1)));
+  s.step_xy_rms_cm = std::sqrt(xy2 / static_cast<double>(std::max<size_t>(moved, 1)));
   s.alignment_s = median(align);
   s.prepare_s = median(prepare);
   s.gicp_s = median(gicp);
   s.edges_s = median(edges);
   s.gicp_iterations = median(iterations);
+  s.gicp_points = median(points);
   s.plain_s = median(plain);
   s.heightmap_ms = median(map);
   return s;
@@ -110,17 +117,17 @@ Eigen::Vector3d step_position_error(const ClutterDriftResult& r, size_t i, human
 }
 
 void print_table(const ClutterDriftResult& r, const Summary& s) {
-  std::printf("%4s %7s %8s %8s %8s %9s %7s %7s %7s %7s %7s %7s %8s %8s %9s %s\n", "stop", "walked", "odo cm", "odo deg", "depth cm",
-              "depth deg", "odo dψ", "dep dψ", "dep dx", "dep dy", "odo z", "dep z", "align s", "plain s", "map ms", "alignment");
+  std::printf("%4s %7s %8s %8s %8s %9s %7s %7s %7s %7s %7s %7s %8s %6s %8s %9s %s\n", "stop", "walked", "odo cm", "odo deg", "depth cm",
+              "depth deg", "odo dψ", "dep dψ", "dep dx", "dep dy", "odo z", "dep z", "align s", "points", "plain s", "map ms", "alignment");
   for (size_t i = 0; i < r.stops.size(); ++i) {
     const auto& st = r.stops[i];
     const Eigen::Vector3d dp = step_position_error(r, i, &Stop::estimate);
-    std::printf("%4zu %7.3f %8.2f %8.2f %8.2f %9.2f %7.2f %7.2f %7.2f %7.2f %7.2f %7.2f %8.3f %8.3f %9.2f %s\n", i, st.walked,
+    std::printf("%4zu %7.3f %8.2f %8.2f %8.2f %9.2f %7.2f %7.2f %7.2f %7.2f %7.2f %7.2f %8.3f %6zu %8.3f %9.2f %s\n", i, st.walked,
                 100 * humanav::bench::xy_error(st, st.odometry), kDeg * humanav::bench::yaw_error(st, st.odometry),
                 100 * humanav::bench::xy_error(st, st.estimate), kDeg * humanav::bench::yaw_error(st, st.estimate),
                 step_yaw_error(r, i, &Stop::odometry), step_yaw_error(r, i, &Stop::estimate), dp.x(), dp.y(),
                 100 * st.odometry_sole_z_error, 100 * st.sole_z_error,
-                st.alignment_s, st.plain_alignment_s, st.heightmap_ms,
+                st.alignment_s, st.aligned_points, st.plain_alignment_s, st.heightmap_ms,
                 i == 0 ? "first" : st.reanchored ? "GICP, re-anchored" : st.aligned ? "GICP" : st.same_place ? "same place" : ("fallback: " + st.fallback).c_str());
   }
   std::printf("\n%-34s %10s %10s %10s\n", "", "measured", "target", "thesis");
@@ -133,6 +140,7 @@ void print_table(const ClutterDriftResult& r, const Summary& s) {
   std::printf("%-34s %10.3f %10s %10.2f\n", "alignment s (median)", s.alignment_s, "<= 0.1", 0.41);
   std::printf("%-34s %10.3f / %.3f / %.3f\n", "  of it: prepare / GICP / edges s", s.prepare_s, s.gicp_s, s.edges_s);
   std::printf("%-34s %10.1f\n", "  GICP iterations (median)", s.gicp_iterations);
+  std::printf("%-34s %10.0f\n", "  GICP points (median)", s.gicp_points);
   std::printf("%-34s %10.3f\n", "plain GICP on raw clouds s (median)", s.plain_s);
   std::printf("%-34s %10.1f\n", "speed-up over plain GICP (ratio)", s.ratio());
   std::printf("%-34s %10.2f %10s %10.0f\n", "heightmap update ms (median)", s.heightmap_ms, "<= 20", 70.0);
@@ -168,6 +176,7 @@ void write_json(const ClutterDriftResult& r, const Summary& s, const humanav::be
       << "  \"alignment_gicp_s_median\": " << num(s.gicp_s) << ",\n"
       << "  \"alignment_height_edges_s_median\": " << num(s.edges_s) << ",\n"
       << "  \"gicp_iterations_median\": " << num(s.gicp_iterations) << ",\n"
+      << "  \"gicp_points_median\": " << num(s.gicp_points) << ",\n"
       << "  \"plain_gicp_alignment_s_median\": " << num(s.plain_s) << ",\n"
       << "  \"alignment_speed_ratio\": " << num(s.ratio()) << ",\n"
       << "  \"heightmap_update_ms_median\": " << num(s.heightmap_ms) << ",\n"
@@ -254,9 +263,13 @@ int main(int argc, char** argv) {
   app.add_option("--seed", options.seed, "simulation seed (robot errors, slip, sensor noise)");
   app.add_option("--output", output, "JSON path; the PNGs go beside it");
   app.add_option("--voxel", options.depth.aligner.voxel_size, "depth_odometry voxel size (m)");
+  app.add_option("--max-points", options.depth.aligner.max_points, "GICP's points at most, drawn at random after thinning (0: all)");
   app.add_option("--transformation-epsilon", options.depth.aligner.transformation_epsilon,
                  "GICP stops when an iteration moves the translation less than this (m; AlignerOptions::transformation_epsilon)");
   app.add_option("--max-iterations", options.depth.aligner.max_iterations, "GICP's outer iterations at most (AlignerOptions::max_iterations)");
+  double head_pitch_deg = options.head_pitch * 180 / M_PI;
+  app.add_option("--head-pitch", head_pitch_deg, "HeadPitch of the views (deg; 20 + the mount's 30 = 50 down, thesis 5.5 and the navigator's; 5: 35 down; -10: raised views)");
+  app.add_flag("--near-views", options.near_views, "a second pair of views 50 deg down per stop, for the heightmap (the navigator's footsteps.near_views)");
   app.add_option("--resolution", options.heightmap_resolution, "heightmap resolution (m)");
   app.add_flag("--no-plain", no_plain, "skip the plain-GICP baseline");
   app.add_option("--degeneracy-ratio", options.depth.aligner.degeneracy_ratio, "degeneracy-aware remapping threshold (0: off)");
@@ -282,6 +295,7 @@ int main(int argc, char** argv) {
   bool no_free_space = false;
   app.add_flag("--no-free-space", no_free_space, "the heightmap keeps cells that rays pass under (HeightFilterOptions::free_space_band 0)");
   CLI11_PARSE(app, argc, argv);
+  options.head_pitch = head_pitch_deg * M_PI / 180;
   options.free_space = !no_free_space;
   options.depth.hold_floor_height = !no_hold_floor;
   options.depth.height_edges.enabled = !no_height_edges;

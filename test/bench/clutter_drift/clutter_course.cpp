@@ -87,6 +87,7 @@ class Course {
   static depth_odometry::AlignerOptions plain_options(depth_odometry::AlignerOptions a) {
     a.remove_ground = false;   // "plain PCL GICP on the raw clouds"
     a.voxel_size = 0;
+    a.max_points = 0;
     a.min_points = static_cast<size_t>(a.k_correspondences);
     a.min_overlap = 0;
     a.max_inlier_rms = 1.0;
@@ -250,22 +251,31 @@ class Course {
   }
 
   // ---- motions ----
-  void look(double yaw, double seconds) {
+  void look(double yaw, double seconds) { look(yaw, options_.head_pitch, seconds); }
+  void look(double yaw, double pitch, double seconds) {
     sim::JointTrajectory t;
     t.id = ++command_id_;
     t.joint_names = {"HeadYaw", "HeadPitch"};
-    t.points = {{{yaw, options_.head_pitch}, static_cast<int64_t>(seconds * 1e9)}};
+    t.points = {{{yaw, pitch}, static_cast<int64_t>(seconds * 1e9)}};
     if (auto r = sim_.command(t); !r.accepted) throw CourseFailure("head trajectory rejected: " + r.reason);
     run_until_still(seconds + 2);
   }
 
-  /// Thesis 5.5: wait, look left, look right, look ahead again.
+  /// Thesis 5.5: wait, look left, look right (then right and left again at near_head_pitch),
+  /// look ahead again: the navigator's FootstepExecutor::look_motions.
   void capture() {
+    const double yaw = options_.depth.views.view_yaw;
     run_for(0.3);
-    look(options_.depth.views.view_yaw, 0.6);
+    look(yaw, 0.6);
     run_for(0.8);
-    look(-options_.depth.views.view_yaw, 1.0);
+    look(-yaw, 1.0);
     run_for(0.8);
+    if (options_.near_views) {
+      look(-yaw, options_.near_head_pitch, 0.6);
+      run_for(0.8);
+      look(yaw, options_.near_head_pitch, 1.0);
+      run_for(0.8);
+    }
     look(0.0, 0.5);
   }
 

@@ -24,7 +24,11 @@ struct ClutterDriftOptions {
   uint64_t seed = 1;
   bool free_space = true;                  // the heightmap clears cells rays pass under (HeightFilterOptions::free_space_band)
   std::string world = "clutter_course";
-  double head_pitch = 20.0 * M_PI / 180;   // + the RGB-D mount's 30 deg = 50 deg down (thesis 5.5)
+  double head_pitch = 20.0 * M_PI / 180;   // + the RGB-D mount's 30 deg = 50 deg down (thesis 5.5; the navigator's)
+  // A second pair of views per stop at near_head_pitch, for the heightmap (the navigator's
+  // footsteps.near_views): depth_odometry takes it for the same place.
+  bool near_views = false;
+  double near_head_pitch = 20.0 * M_PI / 180;
   double heightmap_resolution = 0.004;     // thesis 5.5.1
   bool plain_gicp = true;                  // the side-by-side baseline
   depth_odometry::DepthOdometryOptions depth;

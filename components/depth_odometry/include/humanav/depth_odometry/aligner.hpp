@@ -29,6 +29,10 @@ struct AlignerOptions {
   bool remove_ground = true;                 // thesis 5.1
   pointcloud::GroundPlaneOptions ground = floor_near_stance();   // expected_height: the stance sole's, per cloud
   double voxel_size = 0.02;                  // m; 0: every point
+  // After thinning, at most this many points, drawn at random with a fixed seed (0: all). GICP's
+  // time grows with the points: views 35 deg down reach the walls 1-2 m aside and keep 5000-11000
+  // at 2 cm, 0.2 s per alignment; 3500 of them fix the pose as well (docs/depth_odometry.md).
+  size_t max_points = 3500;
   int k_correspondences = 20;                // neighbours per covariance (Segal et al.)
   double max_correspondence_distance = 0.08; // m
   double retry_correspondence_distance = 0.2; // m: a failed alignment runs again from this wide basin (0: off)
@@ -95,7 +99,7 @@ class Aligner {
   Aligner(Aligner&&) noexcept;
   Aligner& operator=(Aligner&&) noexcept;
 
-  /// Ground removal (floor near `floor_height`, z up) and thinning.
+  /// Ground removal (floor near `floor_height`, z up), thinning and at most max_points.
   PreparedCloud prepare(const pcl::PointCloud<pcl::PointXYZ>& cloud, double floor_height) const;
   /// GICP's per-point covariances (k_correspondences neighbours) when the cloud has none yet, so
   /// that it can join a target model (the first cloud, or one that was never a source).

@@ -129,6 +129,7 @@ class ViewCollector {
   std::vector<View> candidates_;                   // views of the current stop, the newest per head yaw
   std::optional<geometry::Pose3> last_combined_torso_;
   int64_t last_combined_ns_ = 0;
+  double last_combined_pitch_ = 0;
   int combined_count_ = 0;
 };
 

@@ -62,7 +62,16 @@ struct FootstepExecutorOptions {
   // soles' mean heading) would have turned more than this since the stop; its first step always goes.
   double max_turn_per_stop = 20.0 * M_PI / 180;
   double view_yaw = 17.0 * M_PI / 180;           // thesis 5.5: +-17 deg
-  double head_pitch = 20.0 * M_PI / 180;         // + the RGB-D mount's 30 deg = 50 deg down
+  double head_pitch = 20.0 * M_PI / 180;         // + the RGB-D mount's 30 deg = 50 deg down (thesis 5.5)
+  // A second pair of views at every stop at near_head_pitch, right after the first, for the
+  // heightmap alone (depth_odometry takes it for the same place and aligns only the first). Meant
+  // with head_pitch 5 deg (35 deg down): those views reach the walls and fix the yaw that treads
+  // alone leave to odometry (drift bench: all three seeds within the drift targets), but see the
+  // floor only from 0.3 m ahead; the near pair maps it. Off: in the scenarios the longer stops
+  // timed the bar out and the estimate's height drifted over the steps (docs/depth_odometry.md,
+  // "views 35 deg down").
+  bool near_views = false;
+  double near_head_pitch = 20.0 * M_PI / 180;
   double max_look_yaw = 40.0 * M_PI / 180;       // the views' centre turns at most this far toward unknown cells
   // Walking sideways (the plan's landing travel_look_distance ahead lies sideways_bearing or more
   // aside), the robot faces the passage's wall inside the camera's 0.5 m minimum range: the views
@@ -122,6 +131,11 @@ struct FootstepOut {
 struct HeadCommand {
   uint32_t id = 0;
   double yaw = 0, pitch = 0, seconds = 0.5;
+};
+
+/// One head motion of a stop's views: sent `at` seconds into the stop.
+struct LookMotion {
+  double at = 0, yaw = 0, pitch = 0, seconds = 0;
 };
 
 struct FootstepCommandOut {
@@ -192,6 +206,8 @@ class FootstepExecutor {
   size_t look_ahead_end() const;   // needs feet_
   bool tall_obstacle_ahead() const;
   HeadCommand head(double yaw, double seconds);
+  /// The stop's head motions: left, right (and right, left at near_head_pitch), back to the centre.
+  std::vector<LookMotion> look_motions() const;
 
   FootstepExecutorOptions options_;
   Status status_;
