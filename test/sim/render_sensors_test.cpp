@@ -173,7 +173,9 @@ TEST(CameraSensor, DeterministicPerSeedAndDrifting) {
     ASSERT_EQ(cv::norm(fa, fb, cv::NORM_INF), 0.0);
     min_gain = std::min(min_gain, a.gain()), max_gain = std::max(max_gain, a.gain());
   }
-  EXPECT_GT(cv::norm(a.capture(grey, {}, 0.0), c.capture(grey, {}, 0.0), cv::NORM_L1), 0.0);
+  // Zero(), not {}: Eigen's default constructor leaves the coefficients uninitialised, and a
+  // garbage angular velocity asked the blur for a kernel of terabytes (CI, 25 Dec).
+  EXPECT_GT(cv::norm(a.capture(grey, Eigen::Vector3d::Zero(), 0.0), c.capture(grey, Eigen::Vector3d::Zero(), 0.0), cv::NORM_L1), 0.0);
   EXPECT_GT(max_gain / min_gain, 1.01) << "the gain wanders (auto-exposure-like brightness variation)";
 }
 
