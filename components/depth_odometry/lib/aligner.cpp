@@ -418,11 +418,13 @@ Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geo
     if (g.hasConverged()) g.align(aligned, coarse), wide.iterations += g.iterations();
     finish(aligned, *source_local, local_guess, to_local, wide);
     wide.retried = true;
-    const int iterations = wide.iterations;
-    if (wide.failure.empty()) a = wide;
-    else a.failure += "; again with " + std::to_string(static_cast<int>(100 * options_.retry_correspondence_distance)) +
-                      " cm correspondences: " + wide.failure;
-    a.iterations = iterations;
+    if (wide.failure.empty()) {
+      a = wide;
+    } else {
+      a.failure += "; again with " + std::to_string(static_cast<int>(100 * options_.retry_correspondence_distance)) +
+                   " cm correspondences: " + wide.failure;
+      a.iterations = wide.iterations;
+    }
   }
   a.seconds = thread_cpu_seconds() - t0;
   return a;

@@ -144,7 +144,8 @@ CloudResult ViewCollector::add_cloud(int64_t stamp_ns, const std::string& frame,
   }
   if (r.not_used = standing_still(stamp_ns); !r.not_used.empty()) return r;
   if (r.not_used = head_still(stamp_ns); !r.not_used.empty()) return r;
-  const double yaw = (*joints_.at(stamp_ns))[head_yaw_var_];
+  const Eigen::VectorXd q = *joints_.at(stamp_ns);
+  const double yaw = q[head_yaw_var_];
   if (std::abs(yaw) > options_.max_centre_yaw + options_.view_yaw + options_.yaw_tolerance) {
     r.not_used = "the head looks too far aside for a view (yaw " + std::to_string(yaw * 180 / M_PI) + " deg)";
     return r;
@@ -153,7 +154,7 @@ CloudResult ViewCollector::add_cloud(int64_t stamp_ns, const std::string& frame,
   const bool repeat = last_combined_torso_ && same_place(*last_combined_torso_, torso);
   // A pair at another pitch right after (the navigator's near views, 50 deg down after 35) is new
   // terrain for the heightmap: it forms a same-place cloud at once.
-  const bool same_look = options_.same_angle((*joints_.at(stamp_ns))[head_pitch_var_], last_combined_pitch_);
+  const bool same_look = options_.same_angle(q[head_pitch_var_], last_combined_pitch_);
   if (repeat && same_look && stamp_ns < last_combined_ns_ + static_cast<int64_t>(options_.repeat_after_s * 1e9)) {
     r.not_used = "this stop already gave its combined cloud";
     return r;

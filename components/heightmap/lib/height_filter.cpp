@@ -125,7 +125,7 @@ void HeightFilter::clear_free_space(const pcl::PointCloud<pcl::PointXYZ>& points
                                         p.y() + along.y() * t_end);
       if (top && *top < std::min(z, p.z() + rise * t_end) + margin) continue;
       bool off_grid = false;
-      for (int k = 0; k < kRun && !off_grid; ++k) {
+      for (int k = 0; k < kRun; ++k) {
         const float tk = t + static_cast<float>(k) * step;
         if (!(tk < horizontal)) break;
         const float zk = p.z() + rise * tk;

@@ -426,14 +426,11 @@ ExecutorOutput FootstepExecutor::on_plan(uint32_t request_id, std::vector<PlanSt
   }
   if (steps.empty()) {
     const std::string why = "no footstep plan" + (reason.empty() ? std::string() : ": " + reason);
-    if (!waypoint_) {
-      if ((waypoint_ = waypoint_toward_goal())) {
-        // Far terrain is mapped coarsely (depth noise grows with d^2): a slot 1.2 m away, its
-        // floor mapped with 6-8 mm bumps, refused every step (clutter_course, 25 Dec). Closer,
-        // the views map it finely.
-        out.notes.push_back(why + "; planning to a waypoint " + format_cm(options_.waypoint_distance) + " toward the goal first");
-        return request_plan(std::move(out));
-      }
+    // Far terrain is mapped coarsely (depth noise grows with d^2): a slot 1.2 m away, its floor
+    // mapped with 6-8 mm bumps, refused every step (clutter_course, 25 Dec). Closer, the views map it finely.
+    if (!waypoint_ && (waypoint_ = waypoint_toward_goal())) {
+      out.notes.push_back(why + "; planning to a waypoint " + format_cm(options_.waypoint_distance) + " toward the goal first");
+      return request_plan(std::move(out));
     }
     ++plan_failures_;
     if (plan_failures_ >= options_.max_plan_failures) return fail(why + " (" + std::to_string(plan_failures_) + " attempts)");
