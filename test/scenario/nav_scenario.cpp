@@ -8,8 +8,8 @@
 // The clutter_* scenarios (issue 6, thesis chapter 5) start deploy/manifests/clutter_sim.yaml
 // instead: no map, goals sent in the heightmap's odom frame, depth_odometry/pose graded as the
 // estimate, and the PNG shows the heightmap with the executed footstep plans.
-// Exit code 0 when every goal was reached with no body collision and no fall, 1 otherwise, 2 on
-// bad options.
+// Exit code 0 when every goal was reached with no body collision and no fall, 1 otherwise (and
+// then the stack's last contacts, falls, warnings and errors are printed), 2 on bad options.
 #include <humanav/dds/participant.hpp>
 #include <humanav/dds/reader.hpp>
 #include <humanav/dds/writer.hpp>
@@ -63,6 +63,15 @@ struct Scenario {
   bool expect_refusal = false;   // bad goals: every goal must be answered with NAV_FAILED and a reason
   bool clutter = false;          // chapter 5 stack (clutter_sim.yaml): no map, goals in odom
 };
+
+/// The stack's log lines worth seeing when a run fails: the simulator's contacts and falls,
+/// every component's warnings and errors (a depth_odometry fallback before a contact, say).
+constexpr size_t kNotableLines = 80;
+bool notable_on_failure(const std::string& line) {
+  for (const char* mark : {"] collision: ", "] self_collision: ", "] fall: ", "[warning]", "[error]"})
+    if (line.find(mark) != std::string::npos) return true;
+  return false;
+}
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -612,7 +621,13 @@ int main(int argc, char** argv) {
                 std::to_string(domain), "--stop-grace", "3"};
   spawn.env["HUMANAV_SOURCE_DIR"] = source_dir;
   humanav::process::Subprocess stack(spawn);
-  stack.set_line_handler([&](const std::string& line, bool) { log << line << "\n"; });
+  std::deque<std::string> notable;   // printed when the run fails: CI keeps this program's output only
+  stack.set_line_handler([&](const std::string& line, bool) {
+    log << line << "\n";
+    if (!notable_on_failure(line)) return;
+    notable.push_back(line);
+    if (notable.size() > kNotableLines) notable.pop_front();
+  });
 
   std::cerr << "[nav_scenario] " << name << ": " << scenario.description << " (domain " << domain << ")\n";
   Runner runner(domain, dds_config, scenario.clutter);
@@ -700,5 +715,10 @@ int main(int argc, char** argv) {
             << fmt(r.wall_s) << " s wall"
             << (r.true_goal_distance ? ", the true torso " + fmt(*r.true_goal_distance) + " m from the last goal reached" : std::string())
             << " -> " << (out / (name + ".json")).string() << "\n";
-  return r.goals_reached == scenario.goals.size() && collisions == 0 && self_collisions == 0 && falls == 0 ? 0 : 1;
+  const bool passed = r.goals_reached == scenario.goals.size() && collisions == 0 && self_collisions == 0 && falls == 0;
+  if (!passed) {
+    std::cerr << "[nav_scenario] the last " << notable.size() << " contacts, falls, warnings and errors of the stack:\n";
+    for (const auto& line : notable) std::cerr << "  " << line << "\n";
+  }
+  return passed ? 0 : 1;
 }
