@@ -529,6 +529,16 @@ TEST(FootstepExecutor, RaisesTheViewsBesideAnObstacleTallerThanItStepsAtEveryOrE
   steps.handle(steps.executor.on_plan(steps.requests.at(0).id, climb));
   steps.run(12.0);
   for (const auto& head : steps.heads) EXPECT_NEAR(head.pitch, o.head_pitch, 1e-9);
+
+  // The first tread not seen yet, the second one seen: the plan's landings on the unseen tread
+  // are at the stance height (unknown is free), and the seen tread beyond is still no obstacle.
+  Harness unseen(o);
+  unseen.set_map(map_of([](double x, double) { return x >= 0.5 ? 0.10f : x >= 0.2 ? NAN : 0.0f; }));
+  unseen.handle(unseen.executor.on_goal(goal_at(0.4)));
+  unseen.run(6.0);
+  unseen.handle(unseen.executor.on_plan(unseen.requests.at(0).id, straight_plan(6)));
+  unseen.run(12.0);
+  for (const auto& head : unseen.heads) EXPECT_NEAR(head.pitch, o.head_pitch, 1e-9);
 }
 
 TEST(FootstepExecutor, FailsWithTheReason) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace humanav::navigator {
 
@@ -124,10 +125,17 @@ ExecutorOutput FootstepExecutor::start_looking(ExecutorOutput out) {
   look_yaw_ = look_centre();
   // Raised views while a tall obstacle is beside the path, at every stop or alternating with low
   // ones that keep the floor near the feet in view (thesis 5.5).
-  const bool raise = (options_.raise_every_stop || !raised_last_) && tall_obstacle_ahead();
-  raised_last_ = raise;
-  look_pitch_ = raise ? options_.raised_head_pitch : options_.head_pitch;
-  if (raise) out.notes.push_back("an obstacle beside the path is higher than the robot steps: raised views at this stop");
+  const auto tall = options_.raise_every_stop || !raised_last_ ? tall_obstacle_ahead() : std::nullopt;
+  raised_last_ = tall.has_value();
+  look_pitch_ = tall ? options_.raised_head_pitch : options_.head_pitch;
+  if (tall) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "an obstacle beside the path is higher than the robot steps (%.3f m at (%.2f, %.2f), the landings near it at "
+                  "most %.3f m): raised views at this stop",
+                  tall->height, tall->x, tall->y, tall->landing);
+    out.notes.push_back(text);
+  }
   return out;
 }
 
@@ -141,11 +149,15 @@ size_t FootstepExecutor::look_ahead_end() const {
 
 /// A known cell within raise_reach of planned landings (within look_ahead) that is raise_above
 /// higher than the highest of those landings: something the body passes beside, not on. (Steps
-/// the plan climbs are near landings on the tread below them, so they raise nothing.)
-bool FootstepExecutor::tall_obstacle_ahead() const {
-  if (!feet_ || !map_ || !have_plan_ || next_ >= plan_.size()) return false;
+/// the plan climbs are near landings on the tread below them, so they raise nothing.) Landings
+/// on cells not seen yet take the stance height (unknown is free, 5.5): a tread seen beyond
+/// such a landing is no obstacle beside the path (clutter_steps: two raised, refused stops per
+/// run before the first step), so they are not compared with.
+std::optional<TallCell> FootstepExecutor::tall_obstacle_ahead() const {
+  if (!feet_ || !map_ || !have_plan_ || next_ >= plan_.size()) return std::nullopt;
   std::vector<const PlanStep*> near;
-  for (size_t i = next_, end = look_ahead_end(); i < end; ++i) near.push_back(&plan_[i]);
+  for (size_t i = next_, end = look_ahead_end(); i < end; ++i)
+    if (map_->height_at(plan_[i].pose.x, plan_[i].pose.y)) near.push_back(&plan_[i]);
   const double step = 2 * map_->resolution, r = options_.raise_reach;
   const auto highest_landing_near = [&](double x, double y) {
     double top = -INFINITY;
@@ -157,8 +169,8 @@ bool FootstepExecutor::tall_obstacle_ahead() const {
     for (double y = s->pose.y - r; y <= s->pose.y + r; y += step)
       for (double x = s->pose.x - r; x <= s->pose.x + r; x += step)
         if (const auto h = map_->height_at(x, y); h && *h > s->z + options_.raise_above && *h > highest_landing_near(x, y) + options_.raise_above)
-          return true;
-  return false;
+          return TallCell{x, y, *h, highest_landing_near(x, y)};
+  return std::nullopt;
 }
 
 void FootstepExecutor::on_heightmap(int64_t stamp_ns, std::shared_ptr<const grid::HeightGrid> map) {

@@ -45,6 +45,11 @@ struct PlanStep {
   double height = 0;          // onto / down: landing minus stance height (m)
 };
 
+/// A heightmap cell beside the plan that asks for raised views, and the highest landing near it.
+struct TallCell {
+  double x = 0, y = 0, height = 0, landing = 0;
+};
+
 /// Both soles in the plan frame; the stance foot is the one that landed last.
 struct Feet {
   geometry::Pose2 left, right;
@@ -204,7 +209,7 @@ class FootstepExecutor {
   bool at_goal() const;
   double look_centre() const;
   size_t look_ahead_end() const;   // needs feet_
-  bool tall_obstacle_ahead() const;
+  std::optional<TallCell> tall_obstacle_ahead() const;
   HeadCommand head(double yaw, double seconds);
   /// The stop's head motions: left, right (and right, left at near_head_pitch), back to the centre.
   std::vector<LookMotion> look_motions() const;
