@@ -67,6 +67,8 @@ fsp::PlannerOptions read_options(humanav::runtime::Params& p) {
                                                   "m: footprint_margin for the lead and trail of a step-onto / step-down");
   o.min_known_share = p.get_in_range("min_known_share", o.min_known_share, 0.0, 1.0,
                                      "a footprint with fewer known cells than this share is judged as unknown (free, level)");
+  o.height_change_min_known_share = p.get_in_range("height_change_min_known_share", o.height_change_min_known_share, 0.0, 1.0,
+                                                   "share of a step-onto / step-down footprint the map must know (0: off)");
   return o;
 }
 

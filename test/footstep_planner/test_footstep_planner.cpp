@@ -211,6 +211,31 @@ TEST(Planner, ClimbsOntoAndDownFromAPlatform) {
   EXPECT_TRUE(uses(r, ActionKind::down));
 }
 
+TEST(Planner, AHeightChangeNeedsMostOfItsFootprintKnown) {
+  TerrainMap map = TerrainMap::flat(1.8, 1.0, 0.004);
+  map.fill_box(0.6, 0, 1.2, 1.0, 0.04f);
+  const auto r = FootstepPlanner(ActionSet::nao(), ihms(), PlannerOptions{}).plan(map, {0.3, 0.5, 0}, {1.5, 0.5, 0});
+  ASSERT_TRUE(r.ok()) << r.reason;
+  const auto steps = r.steps();
+  const auto onto = std::find_if(steps.begin(), steps.end(), [](const auto& s) { return s.kind == ActionKind::onto; });
+  ASSERT_NE(onto, steps.end());
+  // The heel half of the lead's footprint not seen (the riser's shadow, or views that never
+  // looked there): the known half is a level 4 cm tread, which alone would do for walking on.
+  TerrainMap unseen = map;
+  unseen.fill_box(onto->pose.x - 0.12, 0, onto->pose.x, 1.0, std::nanf(""));
+  for (double share : {0.0, 0.75}) {
+    PlannerOptions o;
+    o.height_change_min_known_share = share;
+    const auto why = FootstepPlanner(ActionSet::nao(), ihms(), o).check_plan(unseen, r);
+    if (share == 0) {
+      EXPECT_FALSE(why.has_value()) << *why;
+    } else {
+      ASSERT_TRUE(why.has_value());
+      EXPECT_NE(why->find("known (a height change needs 75 %)"), std::string::npos) << *why;
+    }
+  }
+}
+
 TEST(Planner, AraStarImprovesToEpsilonOneAndEqualsAStar) {
   TerrainMap map = TerrainMap::flat(0.8, 0.6, 0.004);
   map.fill_box(0.38, 0.25, 0.45, 0.32, 0.2f);   // a block to walk around

@@ -82,10 +82,14 @@ std::array<Pose2, 2> FootstepPlanner::standing_soles(const Pose2& centre) {
   return {geometry::compose(centre, {0, -kHalfSeparation, 0}), geometry::compose(centre, {0, kHalfSeparation, 0})};
 }
 
+double FootstepPlanner::known_share(const FootprintSupport& s, FootprintMargin grow, double resolution) const {
+  const double cells = (limits_.foot.length + 2 * grow.along) * (limits_.foot.width + 2 * grow.across) / (resolution * resolution);
+  return static_cast<double>(s.known) / cells;
+}
+
 bool FootstepPlanner::too_sparse(const FootprintSupport& s, FootprintMargin grow, double resolution) const {
   if (!(options_.min_known_share > 0) || s.known == 0) return false;
-  const double cells = (limits_.foot.length + 2 * grow.along) * (limits_.foot.width + 2 * grow.across) / (resolution * resolution);
-  return s.known < options_.min_known_share * cells;
+  return known_share(s, grow, resolution) < options_.min_known_share;
 }
 
 StandingFeet FootstepPlanner::side_by_side(const Pose2& centre, Foot stance) {
@@ -254,7 +258,7 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
     return true;
   };
   auto support_at = [&](const Pose2& sole, Foot foot, const GridPose& at, double reference_z, double& z,
-                        std::string& bad, FootprintMargin grow) {
+                        std::string& bad, FootprintMargin grow, double required_share = 0) {
     FootprintSupport s;
     auto* cached = cache && grow == options_.planar_margin() ? cache->find(at.ix, at.iy, at.bin, foot) : nullptr;
     if (cached && cached->known_plus_one > 0) {
@@ -262,6 +266,12 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
     } else {
       s = footprint_support(map, sole, foot, limits_, grow, &summary);
       if (cached) *cached = {static_cast<float>(s.top), static_cast<float>(s.bottom), s.known + 1};
+    }
+    if (required_share > 0 && known_share(s, grow, map.resolution) < required_share) {
+      if (why)
+        bad = "footprint " + std::to_string(static_cast<int>(100 * known_share(s, grow, map.resolution))) + " % known (a height change needs " +
+              std::to_string(static_cast<int>(std::lround(100 * required_share))) + " %)";
+      return false;
     }
     if (too_sparse(s, grow, map.resolution)) s.known = 0;   // unknown: free, level
     if (!s.flat(options_.flatness)) {
@@ -293,10 +303,11 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
     return true;
   }
   const double grow = changes_height(a.kind) ? options_.height_change_footprint_grow : options_.special_footprint_grow;
+  const double known = changes_height(a.kind) ? options_.height_change_min_known_share : 0.0;
   GridPose lead_grid;
   if (!place(tables.landing, grid, from.sole, swing, a.lead, lead_grid, out.lead))
     return fail([] { return std::string("lead step outside the controller's limits on the state grid"); });
-  if (!support_at(out.lead, swing, lead_grid, from.z, out.z_lead, bad, grow))
+  if (!support_at(out.lead, swing, lead_grid, from.z, out.z_lead, bad, grow, known))
     return fail([&] { return "lead " + bad; });
   const double dz = out.z_lead - from.z;
   if (dz < a.dz_min || dz > a.dz_max) return fail([&] { return "lead height difference " + fmt_cm(dz) + " (eq. 5.4)"; });
@@ -304,7 +315,7 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
   if (!place(tables.trail, &lead_grid, out.lead, from.stance, a.trail, out.grid, trail))
     return fail([] { return std::string("trail step outside the controller's limits on the state grid"); });
   double z_trail = 0;
-  if (!support_at(trail, from.stance, out.grid, out.z_lead, z_trail, bad, grow))
+  if (!support_at(trail, from.stance, out.grid, out.z_lead, z_trail, bad, grow, known))
     return fail([&] { return "trail " + bad; });
   if (std::abs(z_trail - out.z_lead) > actions_[0].dz_max)
     return fail([&] { return "trail lands " + fmt_cm(z_trail - out.z_lead) + " off the lead"; });

@@ -39,6 +39,7 @@ bool write_problem(const std::string& base, const TerrainMap& map, const Plannin
     << "special_footprint_margin " << o.special_footprint_grow << "\n"
     << "height_change_footprint_margin " << o.height_change_footprint_grow << "\n"
     << "min_known_share " << o.min_known_share << "\n"
+    << "height_change_min_known_share " << o.height_change_min_known_share << "\n"
     << "level_tolerance " << p.level_tolerance << "\n";
   if (!f && error) *error = "cannot write " + problem_path;
   return static_cast<bool>(f);
@@ -88,6 +89,7 @@ std::optional<PlanningProblem> read_problem(const std::string& path, std::string
     else if (key == "special_footprint_margin") in >> o.special_footprint_grow;
     else if (key == "height_change_footprint_margin") in >> o.height_change_footprint_grow;
     else if (key == "min_known_share") in >> o.min_known_share;
+    else if (key == "height_change_min_known_share") in >> o.height_change_min_known_share;
     else if (key == "level_tolerance") in >> p.level_tolerance;
     else return fail("line " + std::to_string(n) + ": unknown key '" + key + "'");
     if (!in) return fail("line " + std::to_string(n) + ": cannot read the value of '" + key + "'");

@@ -46,6 +46,12 @@ struct PlannerOptions {
   // its cells known with 9 mm of relief, and was refused as "not flat" three times). Plans are
   // checked again on every map update, and executed only after the views at a stop near them.
   double min_known_share = 0.15;
+  // The lead and trail of a step-onto / step-down need at least this share of their (grown)
+  // footprint known: unknown cells are free and level for walking on (5.5), but a height change
+  // sets the foot down at the known cells' top, and where the rest is the lower floor the sole
+  // hangs over it (views 35 deg down: a lead planned across a riser over never-seen floor, half
+  // on the tread, and the robot fell; clutter_steps seeds 1 and 2). 0: off.
+  double height_change_min_known_share = 0.75;
   HeuristicKind heuristic = HeuristicKind::dijkstra;
   double initial_epsilon = 8.0;     // ARA* suboptimality bound of the first search (thesis 5.5.1)
   double time_limit = 5.0;          // s; <= 0: search until epsilon = 1 is done
@@ -148,6 +154,8 @@ class FootstepPlanner {
   std::optional<std::string> standing_problem(const TerrainMap& map, const StandingFeet& feet, double* z = nullptr) const;
   /// Whether the map knows too little of the footprint `s` (grown by `grow`) to judge it (min_known_share).
   bool too_sparse(const FootprintSupport& s, FootprintMargin grow, double resolution) const;
+  /// The share of the footprint's cells (grown by `grow`) that the map knows.
+  double known_share(const FootprintSupport& s, FootprintMargin grow, double resolution) const;
   static Pose2 centre_of(const FootState& s);
   /// The right and left soles of the robot standing with its centre at `centre` (5.3.1).
   static std::array<Pose2, 2> standing_soles(const Pose2& centre);
