@@ -233,6 +233,8 @@ nav::FootstepExecutorOptions read_footstep_options(humanav::runtime::Params& p) 
                                              "HeadPitch of the raised views beside tall obstacles");
   o.raise_every_stop = p.get("footsteps.raise_every_stop", o.raise_every_stop,
                              "raise the views at every stop beside a tall obstacle (false: every other one)");
+  o.alternate_raised_views = p.get("footsteps.alternate_raised_views", o.alternate_raised_views,
+                                   "raise the views at every other stop wherever the robot walks (walls fix the heading)");
   o.max_rejections = p.get_in_range("footsteps.max_rejections", o.max_rejections, 1, 10,
                                     "consecutive chunks the walking controller rejects before the goal fails (the others are planned again)");
   o.waypoint_distance = p.get_in_range("footsteps.waypoint_distance", o.waypoint_distance, 0.0, 5.0,

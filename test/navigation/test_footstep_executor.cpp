@@ -541,6 +541,30 @@ TEST(FootstepExecutor, RaisesTheViewsBesideAnObstacleTallerThanItStepsAtEveryOrE
   for (const auto& head : unseen.heads) EXPECT_NEAR(head.pitch, o.head_pitch, 1e-9);
 }
 
+TEST(FootstepExecutor, AlternateRaisedViewsRaiseEveryOtherStopOnOpenFloor) {
+  nav::FootstepExecutorOptions o;
+  o.alternate_raised_views = true;
+  Harness h(o);
+  h.set_map(map_of([](double, double) { return 0.0f; }));
+  h.handle(h.executor.on_goal(goal_at(0.64)));
+  h.run(6.0);
+  h.handle(h.executor.on_plan(h.requests.at(0).id, straight_plan(8)));
+  h.run(20.0);
+  std::vector<double> pitches;   // per stop: left view, right view, back to the centre
+  for (size_t i = 0; i + 2 < h.heads.size(); i += 3) pitches.push_back(h.heads[i].pitch);
+  ASSERT_GE(pitches.size(), 4u);
+  for (size_t i = 0; i < 4; ++i)
+    EXPECT_NEAR(pitches[i], i % 2 ? o.head_pitch : o.raised_head_pitch, 1e-9) << "stop " << i;
+  // Off (the default): open floor raises nothing.
+  Harness low;
+  low.set_map(map_of([](double, double) { return 0.0f; }));
+  low.handle(low.executor.on_goal(goal_at(0.64)));
+  low.run(6.0);
+  low.handle(low.executor.on_plan(low.requests.at(0).id, straight_plan(8)));
+  low.run(20.0);
+  for (const auto& head : low.heads) EXPECT_NEAR(head.pitch, nav::FootstepExecutorOptions{}.head_pitch, 1e-9);
+}
+
 TEST(FootstepExecutor, FailsWithTheReason) {
   {
     Harness h;

@@ -126,8 +126,12 @@ ExecutorOutput FootstepExecutor::start_looking(ExecutorOutput out) {
   // Raised views while a tall obstacle is beside the path, at every stop or alternating with low
   // ones that keep the floor near the feet in view (thesis 5.5).
   const auto tall = options_.raise_every_stop || !raised_last_ ? tall_obstacle_ahead() : std::nullopt;
-  raised_last_ = tall.has_value();
-  look_pitch_ = tall ? options_.raised_head_pitch : options_.head_pitch;
+  // Elsewhere every other stop raised too (alternate_raised_views): the far walls and objects in
+  // those views fix the heading that treads and open floor leave to odometry.
+  const bool alternate = options_.alternate_raised_views && !raised_last_;
+  raised_last_ = tall.has_value() || alternate;
+  look_pitch_ = raised_last_ ? options_.raised_head_pitch : options_.head_pitch;
+  if (alternate && !tall) out.notes.push_back("raised views at this stop (every other stop)");
   if (tall) {
     char text[200];
     std::snprintf(text, sizeof text,

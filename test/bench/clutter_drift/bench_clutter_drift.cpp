@@ -193,6 +193,7 @@ void write_json(const ClutterDriftResult& r, const Summary& s, const humanav::be
       << "  \"aligned_stops\": " << s.aligned << ",\n  \"fallback_stops\": " << s.fallbacks << ",\n"
       << "  \"same_place_stops\": " << s.same_place << ",\n"
       << "  \"height_edges\": " << (o.depth.height_edges.enabled ? "true" : "false") << ",\n"
+      << "  \"alternate_raised_views\": " << (o.alternate_raised_views ? "true" : "false") << ",\n"
       << "  \"height_edge_refined_stops\": " << s.edge_refined << ",\n"
       << "  \"retry_correspondence_distance\": " << o.depth.aligner.retry_correspondence_distance << ",\n"
       << "  \"retried_stops\": " << s.retried << ",\n"
@@ -269,6 +270,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-iterations", options.depth.aligner.max_iterations, "GICP's outer iterations at most (AlignerOptions::max_iterations)");
   double head_pitch_deg = options.head_pitch * 180 / M_PI;
   app.add_option("--head-pitch", head_pitch_deg, "HeadPitch of the views (deg; 20 + the mount's 30 = 50 down, thesis 5.5 and the navigator's; 5: 35 down; -10: raised views)");
+  app.add_flag("--alternate-raised-views", options.alternate_raised_views,
+               "every other stop's views 20 deg down (the navigator's footsteps.alternate_raised_views)");
   app.add_flag("--near-views", options.near_views, "a second pair of views 50 deg down per stop, for the heightmap (the navigator's footsteps.near_views)");
   app.add_option("--resolution", options.heightmap_resolution, "heightmap resolution (m)");
   app.add_flag("--no-plain", no_plain, "skip the plain-GICP baseline");

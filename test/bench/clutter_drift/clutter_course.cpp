@@ -265,10 +265,12 @@ class Course {
   /// look ahead again: the navigator's FootstepExecutor::look_motions.
   void capture() {
     const double yaw = options_.depth.views.view_yaw;
+    raised_last_ = options_.alternate_raised_views && !raised_last_;
+    const double pitch = raised_last_ ? options_.raised_head_pitch : options_.head_pitch;
     run_for(0.3);
-    look(yaw, 0.6);
+    look(yaw, pitch, 0.6);
     run_for(0.8);
-    look(-yaw, 1.0);
+    look(-yaw, pitch, 1.0);
     run_for(0.8);
     if (options_.near_views) {
       look(-yaw, options_.near_head_pitch, 0.6);
@@ -352,6 +354,7 @@ class Course {
   Eigen::Vector2d last_midpoint_;
   double walked_ = 0;
   uint32_t command_id_ = 0;
+  bool raised_last_ = false;   // the last stop's views were raised (alternate_raised_views)
   bool verbose_ = std::getenv("HUMANAV_BENCH_VERBOSE") != nullptr;
   std::string last_not_used_;
 };

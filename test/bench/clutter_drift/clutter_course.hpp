@@ -29,6 +29,9 @@ struct ClutterDriftOptions {
   // footsteps.near_views): depth_odometry takes it for the same place.
   bool near_views = false;
   double near_head_pitch = 20.0 * M_PI / 180;
+  // Every other stop's views at raised_head_pitch (the navigator's footsteps.alternate_raised_views).
+  bool alternate_raised_views = false;
+  double raised_head_pitch = -10.0 * M_PI / 180;
   double heightmap_resolution = 0.004;     // thesis 5.5.1
   bool plain_gicp = true;                  // the side-by-side baseline
   depth_odometry::DepthOdometryOptions depth;

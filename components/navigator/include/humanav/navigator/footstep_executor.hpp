@@ -97,6 +97,10 @@ struct FootstepExecutorOptions {
   // with the new one while the robot turns into the slot (clutter_passage: 3-10 refused stops per
   // run alternating, 1-3 raising every stop; docs/navigation_in_clutter.md).
   bool raise_every_stop = true;
+  // Every other stop raised wherever the robot walks (beside tall obstacles as above): the low
+  // stops keep the floor near the feet in view, the raised ones see the walls 1-2 m away, which
+  // fix the heading on treads and open floor (humanav_bench_clutter_drift --alternate-raised-views).
+  bool alternate_raised_views = false;
   double look_ahead = 1.0;                       // m of the remaining plan searched for unknown cells
   double settle_s = 0.3;                         // after a chunk before the head turns (the views wait 0.5 s, 5.5)
   double turn_s = 0.6, hold_s = 0.8, sweep_s = 1.0, return_s = 0.5;   // head motion and view times
