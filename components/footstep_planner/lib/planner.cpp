@@ -267,11 +267,14 @@ bool FootstepPlanner::try_move(const Tables& tables, const TerrainMap& map, cons
       s = footprint_support(map, sole, foot, limits_, grow, &summary);
       if (cached) *cached = {static_cast<float>(s.top), static_cast<float>(s.bottom), s.known + 1};
     }
-    if (required_share > 0 && known_share(s, grow, map.resolution) < required_share) {
-      if (why)
-        bad = "footprint " + std::to_string(static_cast<int>(100 * known_share(s, grow, map.resolution))) + " % known (a height change needs " +
-              std::to_string(static_cast<int>(std::lround(100 * required_share))) + " %)";
-      return false;
+    if (required_share > 0) {   // a height change: the map must know most of the footprint
+      const double share = known_share(s, grow, map.resolution);
+      if (share < required_share) {
+        if (why)
+          bad = "footprint " + std::to_string(static_cast<int>(100 * share)) + " % known (a height change needs " +
+                std::to_string(static_cast<int>(std::lround(100 * required_share))) + " %)";
+        return false;
+      }
     }
     if (too_sparse(s, grow, map.resolution)) s.known = 0;   // unknown: free, level
     if (!s.flat(options_.flatness)) {
