@@ -69,28 +69,37 @@ void HeightFilter::grow_to(double xmin, double ymin, double xmax, double ymax) {
   rebuild_tile_tops();
 }
 
+void HeightFilter::TileTops::reset(int width, int height) {
+  nx = (width + size - 1) / size, ny = (height + size - 1) / size;
+  top.assign(static_cast<size_t>(nx) * ny, -std::numeric_limits<float>::infinity());
+}
+
+float HeightFilter::TileTops::between(int x0, int y0, int x1, int y1) const {
+  const int tx0 = std::min(x0, x1) / size, tx1 = std::max(x0, x1) / size;
+  const int ty0 = std::min(y0, y1) / size, ty1 = std::max(y0, y1) / size;
+  float t = -std::numeric_limits<float>::infinity();
+  for (int ty = ty0; ty <= ty1; ++ty)
+    for (int tx = tx0; tx <= tx1; ++tx) t = std::max(t, top[static_cast<size_t>(ty) * nx + tx]);
+  return t;
+}
+
 void HeightFilter::rebuild_tile_tops() {
-  tiles_x_ = (grid_.width + kTile - 1) / kTile, tiles_y_ = (grid_.height + kTile - 1) / kTile;
-  tile_top_.assign(static_cast<size_t>(tiles_x_) * tiles_y_, -std::numeric_limits<float>::infinity());
+  fine_.reset(grid_.width, grid_.height);
+  coarse_.reset(grid_.width, grid_.height);
   for (size_t c = 0; c < grid_.cells(); ++c)
     if (grid_.known(c)) raise_tile_top(c);
 }
 
 void HeightFilter::raise_tile_top(size_t cell) {
   const int x = static_cast<int>(cell % grid_.width), y = static_cast<int>(cell / grid_.width);
-  float& top = tile_top_[static_cast<size_t>(y / kTile) * tiles_x_ + x / kTile];
-  top = std::max(top, grid_.heights[cell]);
+  fine_.raise(x, y, grid_.heights[cell]);
+  coarse_.raise(x, y, grid_.heights[cell]);
 }
 
-std::optional<float> HeightFilter::tile_top_between(float x0, float y0, float x1, float y1) const {
+std::optional<float> HeightFilter::tile_top_between(const TileTops& tiles, float x0, float y0, float x1, float y1) const {
   const int cx0 = grid_.column_of(x0), cy0 = grid_.row_of(y0), cx1 = grid_.column_of(x1), cy1 = grid_.row_of(y1);
   if (!grid_.contains(cx0, cy0) || !grid_.contains(cx1, cy1)) return std::nullopt;
-  const int tx0 = std::min(cx0, cx1) / kTile, tx1 = std::max(cx0, cx1) / kTile;
-  const int ty0 = std::min(cy0, cy1) / kTile, ty1 = std::max(cy0, cy1) / kTile;
-  float top = -std::numeric_limits<float>::infinity();
-  for (int ty = ty0; ty <= ty1; ++ty)
-    for (int tx = tx0; tx <= tx1; ++tx) top = std::max(top, tile_top_[static_cast<size_t>(ty) * tiles_x_ + tx]);
-  return top;
+  return tiles.between(cx0, cy0, cx1, cy1);
 }
 
 /// +1: z is a surface above the belief N(h, var_h), -1: below it, 0: the same surface (surface_gap).
@@ -114,36 +123,46 @@ void HeightFilter::clear_free_space(const pcl::PointCloud<pcl::PointXYZ>& points
     if (!(horizontal > skip)) continue;
     const Eigen::Vector2f along = d.head<2>() / horizontal;
     const float rise = d.z() / horizontal;
-    // In runs of half a tile: a run whose tiles hold nothing margin above the ray's lowest point
-    // in it is passed in one test; a run with an end off the grid is walked cell by cell (it stops there).
-    constexpr int kRun = kTile / 2;
-    for (float t = skip; t < horizontal; t += kRun * step) {
-      const float z = p.z() + rise * t;
-      if (z + margin >= highest_) break;   // no known surface is that far above the ray
-      const float t_end = std::min(t + (kRun - 1) * step, horizontal);
-      const auto top = tile_top_between(p.x() + along.x() * t, p.y() + along.y() * t, p.x() + along.x() * t_end,
-                                        p.y() + along.y() * t_end);
-      if (top && *top < std::min(z, p.z() + rise * t_end) + margin) continue;
-      bool off_grid = false;
-      for (int k = 0; k < kRun; ++k) {
-        const float tk = t + static_cast<float>(k) * step;
-        if (!(tk < horizontal)) break;
-        const float zk = p.z() + rise * tk;
-        if (zk + margin >= highest_) break;
-        const int cx = grid_.column_of(p.x() + along.x() * tk), cy = grid_.row_of(p.y() + along.y() * tk);
-        off_grid = !grid_.contains(cx, cy);
-        if (off_grid) break;
-        const size_t c = grid_.index(cx, cy);
-        if (!grid_.known(c)) continue;
-        const float below = grid_.heights[c] - zk;
-        if (below < band && below > std::max(margin, 3 * std::sqrt(grid_.variances[c]))) {
-          grid_.heights[c] = kNone;
-          grid_.variances[c] = kNone;
-          --known_;
-          ++s.cells_cleared;
+    // In runs of half a coarse tile, then of half a fine tile: a run whose tiles hold nothing
+    // margin above the ray's lowest point in it is passed in one test; a run with an end off the
+    // grid is walked cell by cell (it stops there).
+    const auto z_at = [&](float t) { return p.z() + rise * t; };
+    const auto passes_over = [&](const TileTops& tiles, float t0, float t1) {
+      const auto top = tile_top_between(tiles, p.x() + along.x() * t0, p.y() + along.y() * t0, p.x() + along.x() * t1,
+                                        p.y() + along.y() * t1);
+      return top && *top < std::min(z_at(t0), z_at(t1)) + margin;
+    };
+    constexpr int kRun = kTile / 2, kCoarseRun = kCoarseTile / 2;
+    bool off_grid = false;
+    for (float t = skip; t < horizontal && !off_grid;) {
+      if (z_at(t) + margin >= highest_) break;   // no known surface is that far above the ray
+      const float t_coarse = t + kCoarseRun * step;
+      if (passes_over(coarse_, t, std::min(t_coarse - step, horizontal))) {
+        t = t_coarse;
+        continue;
+      }
+      for (; t < std::min(t_coarse, horizontal) && !off_grid; t += kRun * step) {
+        if (z_at(t) + margin >= highest_) break;
+        if (passes_over(fine_, t, std::min(t + (kRun - 1) * step, horizontal))) continue;
+        for (int k = 0; k < kRun; ++k) {
+          const float tk = t + static_cast<float>(k) * step;
+          if (!(tk < horizontal)) break;
+          const float zk = z_at(tk);
+          if (zk + margin >= highest_) break;
+          const int cx = grid_.column_of(p.x() + along.x() * tk), cy = grid_.row_of(p.y() + along.y() * tk);
+          off_grid = !grid_.contains(cx, cy);
+          if (off_grid) break;
+          const size_t c = grid_.index(cx, cy);
+          if (!grid_.known(c)) continue;
+          const float below = grid_.heights[c] - zk;
+          if (below < band && below > std::max(margin, 3 * std::sqrt(grid_.variances[c]))) {
+            grid_.heights[c] = kNone;
+            grid_.variances[c] = kNone;
+            --known_;
+            ++s.cells_cleared;
+          }
         }
       }
-      if (off_grid) break;
     }
   }
 }

@@ -105,9 +105,19 @@ class HeightFilter {
                         InsertStats& s);
   void rebuild_tile_tops();
   void raise_tile_top(size_t cell);
-  /// An upper bound of the known heights in the tiles that the cells at (x0, y0) and (x1, y1) span
-  /// (at most 2 x 2 tiles: the points are less than a tile apart); nullopt when one is off the grid.
-  std::optional<float> tile_top_between(float x0, float y0, float x1, float y1) const;
+  /// Per size x size cells, an upper bound of their known heights (raised on every write, not lowered).
+  struct TileTops {
+    int size = 16, nx = 0, ny = 0;
+    std::vector<float> top;
+    void reset(int width, int height);
+    void raise(int x, int y, float h) { float& t = top[static_cast<size_t>(y / size) * nx + x / size]; t = std::max(t, h); }
+    /// The highest bound of the tiles that the cells (x0, y0) and (x1, y1) span (at most 2 x 2
+    /// tiles when they are less than a tile apart).
+    float between(int x0, int y0, int x1, int y1) const;
+  };
+  /// An upper bound of the known heights of the cells between (x0, y0) and (x1, y1) from `tiles`;
+  /// nullopt when one is off the grid.
+  std::optional<float> tile_top_between(const TileTops& tiles, float x0, float y0, float x1, float y1) const;
 
   HeightFilterOptions options_;
   grid::HeightGrid grid_;
@@ -117,12 +127,12 @@ class HeightFilter {
   std::vector<float> walked_at_;      // per cell: the path length when it was last updated
   size_t known_ = 0;
   float highest_ = -std::numeric_limits<float>::infinity();   // the highest height ever set: rays above it clear nothing
-  // Per kTile x kTile cells, an upper bound of their known heights (raised on every write, not
-  // lowered): a ray walked back toward its camera skips the tiles it passes over in one test
-  // instead of reading each cell (raised views see 2-3 m far, rays of 500+ cells).
-  static constexpr int kTile = 16;
-  int tiles_x_ = 0, tiles_y_ = 0;
-  std::vector<float> tile_top_;
+  // A ray walked back toward its camera skips the tiles it passes over in one test instead of
+  // reading each cell (raised views see 2-3 m far, rays of 500+ cells): first in runs of half a
+  // coarse tile, where those hold something near the ray in runs of half a fine one, and only
+  // there cell by cell. The coarse level halved the raised clouds' insert time on the drift bench.
+  static constexpr int kTile = 16, kCoarseTile = 64;
+  TileTops fine_{kTile}, coarse_{kCoarseTile};
 };
 
 }  // namespace humanav::heightmap
