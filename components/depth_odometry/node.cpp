@@ -41,6 +41,8 @@ dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
   a.inlier_distance = p.get_in_range("gicp.inlier_distance", a.inlier_distance, 0.001, 0.5, "m, an aligned point this close overlaps");
   a.min_overlap = p.get_in_range("gicp.min_overlap", a.min_overlap, 0.0, 1.0, "fraction of overlapping points, less: fall back to odometry");
   a.max_inlier_rms = p.get_in_range("gicp.max_inlier_rms", a.max_inlier_rms, 0.0001, 0.5, "m, worse: fall back to odometry");
+  a.noise_reference_range = p.get_in_range("gicp.noise_reference_range", a.noise_reference_range, 0.0, 10.0,
+                                           "m, farther points' distances count in units of (d / this)^2 (0: off)");
   a.degeneracy_ratio = p.get_in_range("gicp.degeneracy_ratio", a.degeneracy_ratio, 0.0, 0.99,
                                        "directions with less information than this x the largest keep odometry (0: off)");
   a.estimate_tilt = p.get("gicp.estimate_tilt", a.estimate_tilt,
@@ -127,7 +129,8 @@ struct DepthOdometryNode {
     if (s.first)
       component.log().info("first combined cloud ({} points) anchors the corrected frame at ({:.3f}, {:.3f})", s.points, p.x(), p.y());
     else if (s.same_place)
-      component.log().info("views again where the last stop was: its correction holds, torso ({:.3f}, {:.3f})", p.x(), p.y());
+      component.log().info("views again where the last stop was: its correction holds, torso ({:.3f}, {:.3f}){}", p.x(), p.y(),
+                           s.pitch_target ? "; kept as the target for the next cloud at this head pitch" : "");
     else if (!s.fallback.empty())
       component.log().warn("alignment not used, odometry for this step: {} (levelled {:.2f} deg, floor held {:+.1f} mm)", s.fallback,
                            s.levelled * 180 / M_PI, 1e3 * s.floor_held);

@@ -260,6 +260,31 @@ TEST_F(Fixture, ARaisedCloudAlsoMeetsTheLastRaisedOne) {
   feeder.head_pitch = 20 * M_PI / 180;
 }
 
+TEST_F(Fixture, ASamePlaceCloudAtANewPitchIsThatPitchsTarget) {
+  // The navigator's first stop with alternating raised views: a raised pair, at once a low pair
+  // at the same place; the next stop is low. With the low pair kept, that stop's target is the
+  // raised cloud and the low one; without it, the raised cloud alone, which a low cloud meets
+  // far less in the scenarios (5-9 % within 2 cm; here, noise-free, both fit).
+  const auto world = test::cluttered_world();
+  for (bool pair : {true, false}) {
+    dodo::DepthOdometry d(model);
+    feeder.head_pitch = -10 * M_PI / 180;
+    ASSERT_EQ(stop(d, kSecond, world, standing(0, 0, 0), standing(0, 0, 0)).size(), 1u);
+    feeder.head_pitch = 20 * M_PI / 180;
+    if (pair) {
+      const auto low = stop(d, 2610 * kSecond / 1000, world, standing(0, 0, 0), standing(0, 0, 0));
+      ASSERT_EQ(low.size(), 1u);
+      EXPECT_TRUE(low[0].same_place);
+      EXPECT_TRUE(low[0].pitch_target);
+    }
+    const auto next = stop(d, 6 * kSecond, world, standing(0.13, 0, 0), standing(0.1, 0, 0));
+    ASSERT_EQ(next.size(), 1u);
+    EXPECT_EQ(next[0].model_clouds, pair ? 2u : 1u) << "pair " << pair;
+    EXPECT_TRUE(next[0].aligned) << next[0].fallback;
+    EXPECT_NEAR(next[0].estimate.translation().x(), 0.1, 0.01) << "pair " << pair;
+  }
+}
+
 TEST_F(Fixture, AFeaturelessFloorFallsBackToOdometryAndSaysWhy) {
   dodo::DepthOdometry d(model);
   const test::SyntheticWorld floor_only;
@@ -494,6 +519,42 @@ TEST(Aligner, AGuessTooFarOffForTheCorrespondenceDistanceIsFoundByTheWideRetry) 
     EXPECT_GT(a.iterations, normal_basin_iterations);   // the first run's, then the wide basin's and the refinement's
     EXPECT_NEAR(humanav::geometry::yaw_of(a.transform), 10.0 * M_PI / 180, 0.3 * M_PI / 180);
   }
+}
+
+TEST(Aligner, FarPointsNoiseCountsInUnitsOfTheRangeSquared) {
+  // Depth noise sigma = k d^2: a right alignment of a scene whose far points are noisy. Judged by
+  // the raw RMS it is refused; with distances beyond 1 m counted in units of d^2 it fits.
+  const auto scene = cluttered_surface_cloud();
+  std::mt19937 random(3);
+  std::normal_distribution<float> unit;
+  pcl::PointCloud<pcl::PointXYZ> noisy;
+  for (const auto& p : scene) {
+    const Eigen::Vector3f v = p.getVector3fMap();
+    pcl::PointXYZ q;
+    q.getVector3fMap() = v + v.normalized() * (4e-3f * v.squaredNorm() * unit(random));
+    noisy.push_back(q);
+  }
+  std::vector<double> rms;
+  for (double reference : {0.0, 1.0}) {
+    dodo::AlignerOptions o;
+    o.remove_ground = false;
+    o.degeneracy_ratio = 0;
+    o.retry_correspondence_distance = 0;
+    o.max_inlier_rms = 0.008;
+    o.noise_reference_range = reference;
+    dodo::Aligner aligner(o);
+    auto source = aligner.prepare(noisy, 0), target = aligner.prepare(scene, 0);
+    const auto a = aligner.align(source, target, Pose3::Identity(), Eigen::Vector3d::Zero());
+    ASSERT_TRUE(a.converged);
+    rms.push_back(a.inlier_rms);
+    if (reference == 0) {
+      EXPECT_NE(a.failure.find("does not fit"), std::string::npos) << "RMS " << a.inlier_rms;
+    } else {
+      EXPECT_EQ(a.failure, "");
+      EXPECT_LT(a.transform.translation().norm(), 0.01);
+    }
+  }
+  EXPECT_LT(rms[1], rms[0]);
 }
 
 TEST(Aligner, ModelCloudsKeepTheirCovariancesWhenMovedAndMerged) {

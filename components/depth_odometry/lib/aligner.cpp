@@ -154,6 +154,7 @@ std::string validate(const AlignerOptions& o) {
   if (o.min_points < static_cast<size_t>(o.k_correspondences)) return "min_points must be >= k_correspondences";
   if (!(o.inlier_distance > 0) || !(o.max_inlier_rms > 0)) return "inlier_distance and max_inlier_rms must be positive";
   if (!(o.min_overlap >= 0) || o.min_overlap > 1) return "min_overlap must be in [0, 1]";
+  if (!(o.noise_reference_range >= 0)) return "noise_reference_range must be >= 0 (0: off)";
   if (!(o.degeneracy_ratio >= 0) || !(o.degeneracy_ratio < 1)) return "degeneracy_ratio must be in [0, 1)";
   return "";
 }
@@ -228,21 +229,29 @@ PreparedCloud Aligner::prepare(const Cloud& cloud, double floor_height) const {
 
 namespace {
 
-/// The points of `cloud` whose nearest neighbour in `tree` lies within `distance`: their count
-/// and the sum of their squared distances.
+/// The points of `cloud` whose nearest neighbour in `tree` lies within `distance` times their
+/// noise scale: their count and the sum of their squared scaled distances. The scale is 1, or
+/// (d / reference_range)^2 beyond reference_range from the origin (the alignment's centre).
 struct Near {
   size_t count = 0;
   double squared_sum = 0;
 };
+double noise_scale(const pcl::PointXYZ& p, double reference_range) {
+  if (!(reference_range > 0)) return 1;
+  const double d2 = p.getVector3fMap().cast<double>().squaredNorm() / (reference_range * reference_range);
+  return std::max(1.0, d2);
+}
 template <class Tree>
-Near near_points(const Tree& tree, const pcl::PointCloud<pcl::PointXYZ>& cloud, double distance) {
+Near near_points(const Tree& tree, const pcl::PointCloud<pcl::PointXYZ>& cloud, double distance, double reference_range = 0) {
   pcl::Indices index(1);
   std::vector<float> squared(1);
   Near n;
   for (const auto& p : cloud) {
-    if (tree.nearestKSearch(p, 1, index, squared) < 1 || squared[0] > distance * distance) continue;
+    if (tree.nearestKSearch(p, 1, index, squared) < 1) continue;
+    const double scale = noise_scale(p, reference_range), scaled = squared[0] / (scale * scale);
+    if (scaled > distance * distance) continue;
     ++n.count;
-    n.squared_sum += squared[0];
+    n.squared_sum += scaled;
   }
   return n;
 }
@@ -250,7 +259,8 @@ Near near_points(const Tree& tree, const pcl::PointCloud<pcl::PointXYZ>& cloud, 
 }  // namespace
 
 void Aligner::measure_overlap(const pcl::PointCloud<pcl::PointXYZ>& aligned, Alignment& a) const {
-  const Near n = near_points(*impl_->gicp.getSearchMethodTarget(), aligned, options_.inlier_distance);
+  // (aligned is in the local frame: the origin is the centre, the torso)
+  const Near n = near_points(*impl_->gicp.getSearchMethodTarget(), aligned, options_.inlier_distance, options_.noise_reference_range);
   a.overlap = aligned.empty() ? 0 : static_cast<double>(n.count) / static_cast<double>(aligned.size());
   a.inlier_rms = n.count ? std::sqrt(n.squared_sum / static_cast<double>(n.count)) : INFINITY;
 }
@@ -376,7 +386,10 @@ void Aligner::finish(Cloud& aligned, const Cloud& source_local, const geometry::
     a.failure = "GICP result does not fit: " + std::to_string(static_cast<int>(100 * a.overlap)) + " % of the points within " +
                 std::to_string(static_cast<int>(1000 * options_.inlier_distance)) + " mm of the previous cloud (need " +
                 std::to_string(static_cast<int>(100 * options_.min_overlap)) + " %), RMS " +
-                std::to_string(1000 * a.inlier_rms) + " mm";
+                std::to_string(1000 * a.inlier_rms) + " mm" +
+                (options_.noise_reference_range > 0
+                     ? " (distances beyond " + std::to_string(options_.noise_reference_range).substr(0, 4) + " m scaled by (d / it)^2)"
+                     : "");
 }
 
 Alignment Aligner::align(PreparedCloud& source, PreparedCloud& target, const geometry::Pose3& guess, const Eigen::Vector3d& centre,

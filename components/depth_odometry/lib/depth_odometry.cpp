@@ -163,6 +163,20 @@ bool DepthOdometry::add_to_model(PreparedCloud&& cloud, double head_pitch) {
   return true;
 }
 
+bool DepthOdometry::keep_as_pitch_target(const CombinedCloud& cloud) {
+  const auto same = [&](double p) { return options_.views.same_angle(p, cloud.head_pitch); };
+  if (!options_.match_view_pitch || std::any_of(model_pitch_.begin(), model_pitch_.end(), same) ||
+      (other_pitch_ && same(other_pitch_value_)))
+    return false;
+  PreparedCloud prepared = aligner_.prepare(*cloud.points, cloud.stance_sole_in_odom.translation().z());
+  aligner_.ensure_covariances(prepared);
+  if (!prepared.covariances) return false;   // too few points to be a target
+  other_pitch_ = Aligner::transformed(prepared, correction_);
+  other_pitch_value_ = cloud.head_pitch;
+  target_.reset();
+  return true;
+}
+
 PreparedCloud& DepthOdometry::target_for(double head_pitch, size_t& clouds) {
   const auto same = [&](double p) { return options_.views.same_angle(p, head_pitch); };
   const bool with_other = options_.match_view_pitch && other_pitch_ && same(other_pitch_value_) &&
@@ -236,6 +250,7 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
     s.correction = correction_;
     s.estimate = correction_ * cloud.torso_in_odom;
     s.stance_sole = correction_ * cloud.stance_sole_in_odom;
+    s.pitch_target = keep_as_pitch_target(cloud);
     return s;
   }
   const double t0 = process::thread_cpu_seconds();

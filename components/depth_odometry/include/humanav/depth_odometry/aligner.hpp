@@ -32,6 +32,9 @@ struct AlignerOptions {
   // After thinning, at most this many points, drawn at random with a fixed seed (0: all). GICP's
   // time grows with the points: views 35 deg down reach the walls 1-2 m aside and keep 5000-11000
   // at 2 cm, 0.2 s per alignment; 3500 of them fix the pose as well (docs/depth_odometry.md).
+  // The raised views of every other stop (the navigator's alternate_raised_views) keep more than
+  // 3500; 2500 aligned them in 0.07-0.08 s (median) at the same or less drift (drift bench
+  // --alternate-raised-views --max-points 2500).
   size_t max_points = 3500;
   int k_correspondences = 20;                // neighbours per covariance (Segal et al.)
   double max_correspondence_distance = 0.08; // m
@@ -51,6 +54,13 @@ struct AlignerOptions {
   double inlier_distance = 0.02;             // m: an aligned source point this close to the target overlaps
   double min_overlap = 0.3;                  // fraction of source points that must overlap
   double max_inlier_rms = 0.014;             // m: RMS distance of the overlapping points
+  // The depth noise grows with the square of the range (sigma = k d^2, Khoshelham and Oude
+  // Elberink; the simulator's depth_sensor.hpp): a raised view's points 2-3 m away lie 6-14 mm
+  // apart on a right alignment, which the 14 mm RMS refused. A point farther than this from the
+  // alignment's centre (the torso) counts its distance in units of (d / noise_reference_range)^2:
+  // it overlaps within inlier_distance times that and adds distance / that to the RMS. 0: off.
+  // With 1.5 m the drift bench's refused stops fell from 2-3 to 1-2 per run (every other stop raised).
+  double noise_reference_range = 1.5;        // m
   // Degeneracy-aware solution remapping (Zhang, Kaess and Singh, ICRA 2016): a scene that does not
   // constrain every direction (a bar or a step edge alone leaves sliding along it free) lets GICP
   // drift in that direction on noise. Planar directions (x, y, yaw) of the point-to-plane

@@ -57,6 +57,8 @@ struct DepthOdometryOptions {
   // Beside tall obstacles the navigator raises the views (every stop or every other); a raised cloud meets
   // only 5-9 % of a low one within 2 cm and GICP is refused. true: when none of the model's
   // clouds was taken at this cloud's head pitch, the newest earlier one that was joins the target.
+  // A cloud at the same place as the last stop but at a pitch the model lacks (the navigator's
+  // first stop takes both pitches) is kept as that pitch's target, placed by the current correction.
   bool match_view_pitch = true;
   // FK odometry's height drifts by up to 1 cm per stop on flat floor (3.3 cm over 0.6 m on the
   // clutter course), and with the ground removed GICP sees the height only on the tops of
@@ -103,6 +105,7 @@ struct OdometryStep {
   geometry::Pose3 correction;                    // K_t = x_t x_hat_t^-1
   bool first = false;                            // the first cloud: x_0 = x_hat_0, nothing to align
   bool same_place = false;                       // the robot has not moved since the last stop: its correction holds
+  bool pitch_target = false;                     // same place, a head pitch the model lacks: kept as that pitch's target
   bool aligned = false;                          // GICP was used
   bool reanchored = false;                       // aligned to the anchor before a fallback (reanchor_stops)
   double reanchor_yaw = 0;                       // rad the anchor's result turned the chain's
@@ -161,6 +164,9 @@ class DepthOdometry {
   bool add_to_model(PreparedCloud&& cloud, double head_pitch);
   /// Takes from the height edges of `cloud` against the previous one what the alignment left free.
   void refine_with_height_edges(const CombinedCloud& cloud, OdometryStep& s);
+  /// A same-place cloud at a head pitch neither the model nor the kept other-pitch cloud has
+  /// becomes that pitch's target (match_view_pitch); true when it did.
+  bool keep_as_pitch_target(const CombinedCloud& cloud);
   /// The target for a cloud at `head_pitch`: the model, and the newest earlier cloud at that pitch.
   PreparedCloud& target_for(double head_pitch, size_t& clouds);
   /// After a fallback: aligns `prepared` to the anchor at its pitch and, when that fits, takes it.
