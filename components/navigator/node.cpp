@@ -235,6 +235,10 @@ nav::FootstepExecutorOptions read_footstep_options(humanav::runtime::Params& p) 
                              "raise the views at every stop beside a tall obstacle (false: every other one)");
   o.alternate_raised_views = p.get("footsteps.alternate_raised_views", o.alternate_raised_views,
                                    "raise the views at every other stop wherever the robot walks (walls fix the heading)");
+  o.max_view_turn_per_stop = deg * p.get_in_range("footsteps.max_view_turn_per_stop_deg", o.max_view_turn_per_stop / deg, 1.0, 180.0,
+                                                  "the views' centre turns at most this far (plan frame) from one stop to the next");
+  o.alternate_max_turn = deg * p.get_in_range("footsteps.alternate_max_turn_deg", o.alternate_max_turn / deg, 0.0, 180.0,
+                                              "alternating, a stop turned more than this since the last keeps its head pitch");
   o.max_rejections = p.get_in_range("footsteps.max_rejections", o.max_rejections, 1, 10,
                                     "consecutive chunks the walking controller rejects before the goal fails (the others are planned again)");
   o.waypoint_distance = p.get_in_range("footsteps.waypoint_distance", o.waypoint_distance, 0.0, 5.0,

@@ -61,9 +61,17 @@ std::shared_ptr<humanav::grid::HeightGrid> map_of(const std::function<float(doub
   return map;
 }
 
+/// Every stop's views at head_pitch (raised only beside tall obstacles, the default):
+/// alternate_raised_views is tested on its own.
+nav::FootstepExecutorOptions fixed_views() {
+  nav::FootstepExecutorOptions o;
+  o.alternate_raised_views = false;
+  return o;
+}
+
 class Harness {
  public:
-  explicit Harness(nav::FootstepExecutorOptions o = {}) : executor(o) { executor.on_feet(robot.feet); }
+  explicit Harness(nav::FootstepExecutorOptions o = fixed_views()) : executor(o) { executor.on_feet(robot.feet); }
 
   /// The heightmap the executor has, and gets again after every stop's views.
   void set_map(std::shared_ptr<const humanav::grid::HeightGrid> m) {
@@ -152,7 +160,7 @@ nav::GoalSpec goal_at(double x, double y = 0, uint32_t id = 1) {
 TEST(FootstepExecutor, TheNearViewsLookRightAndLeftAgainLowerBeforeThePlanIsAskedFor) {
   // near_views (off by default): views 35 deg down for depth_odometry, then 50 deg down for the
   // floor before the feet; the plan is asked for after the second pair.
-  nav::FootstepExecutorOptions o;
+  auto o = fixed_views();
   o.head_pitch = 5 * M_PI / 180;
   o.near_views = true;
   Harness h(o);
@@ -223,7 +231,7 @@ TEST(FootstepExecutor, TurningInPlaceStopsBeforeAStepThatWouldTurnTheBodyBeyondT
   for (const auto& c : h.commands) EXPECT_EQ(c.steps.size(), 1u);
   EXPECT_NEAR(h.robot.feet.centre().theta, 3 * turn, 1e-9);
 
-  nav::FootstepExecutorOptions wide;
+  auto wide = fixed_views();
   wide.max_turn_per_stop = 70 * M_PI / 180;
   Harness g(wide);
   g.plan_goal(goal, plan);
@@ -420,7 +428,7 @@ TEST(FootstepExecutor, NeverChainsTwoSpecialActionsInOneChunk) {
 }
 
 TEST(FootstepExecutor, TurnsTheViewsTowardUnknownTerrainAlongThePlan) {
-  nav::FootstepExecutorOptions o;
+  auto o = fixed_views();
   Harness h(o);
   // Known floor everywhere except to the robot's left front.
   h.set_map(map_of([](double x, double y) { return x > 0.1 && y > 0.05 ? NAN : 0.0f; }));
@@ -443,7 +451,7 @@ TEST(FootstepExecutor, TurnsTheViewsTowardUnknownTerrainAlongThePlan) {
 }
 
 TEST(FootstepExecutor, WalkingSidewaysTheViewsLookAlongTheWay) {
-  nav::FootstepExecutorOptions o;
+  auto o = fixed_views();
   Harness h(o);
   const auto map = map_of([](double, double) { return 0.0f; });   // all known: no unknown area to look at
   h.set_map(map);
@@ -457,10 +465,15 @@ TEST(FootstepExecutor, WalkingSidewaysTheViewsLookAlongTheWay) {
   }
   h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
   const size_t before = h.heads.size();
-  h.run(6.0);
-  ASSERT_GE(h.heads.size(), before + 2);
-  const double centre = 0.5 * (h.heads[before].yaw + h.heads[before + 1].yaw);
-  EXPECT_NEAR(centre, o.max_travel_look_yaw, 1e-9) << "the way goes left at 90 deg: the views turn as far as allowed";
+  h.run(20.0);
+  // The way goes left at 90 deg: the views turn as far as allowed (max_travel_look_yaw), at most
+  // max_view_turn_per_stop per stop (the last stop's cloud must still overlap the new one).
+  ASSERT_GE(h.heads.size(), before + 9);
+  std::vector<double> centres;   // per stop: left view, right view, back to the centre
+  for (size_t i = before; i + 2 < h.heads.size(); i += 3) centres.push_back(0.5 * (h.heads[i].yaw + h.heads[i + 1].yaw));
+  EXPECT_NEAR(centres[0], o.max_view_turn_per_stop, 1e-9);
+  EXPECT_NEAR(centres[1], 2 * o.max_view_turn_per_stop, 1e-9);
+  EXPECT_NEAR(centres[2], o.max_travel_look_yaw, 1e-9);
   // Forward plans keep looking straight ahead.
   Harness ahead(o);
   ahead.set_map(map);
@@ -472,7 +485,7 @@ TEST(FootstepExecutor, WalkingSidewaysTheViewsLookAlongTheWay) {
 }
 
 TEST(FootstepExecutor, RaisesTheViewsBesideAnObstacleTallerThanItStepsAtEveryOrEveryOtherStop) {
-  nav::FootstepExecutorOptions o;
+  auto o = fixed_views();
   o.raise_every_stop = false;
   Harness h(o);
   // Floor, and a 12 cm block 0.15 m beside the straight path from x 0.3 on (a passage wall).
@@ -496,7 +509,7 @@ TEST(FootstepExecutor, RaisesTheViewsBesideAnObstacleTallerThanItStepsAtEveryOrE
   EXPECT_NEAR(pitches[2], o.raised_head_pitch, 1e-9);
 
   // raise_every_stop (the default): no low stops between (a passage whose low views hold nothing to align).
-  nav::FootstepExecutorOptions every;
+  auto every = fixed_views();
   Harness all(every);
   all.set_map(map_of([&](double x, double y) { return block(x, y) ? 0.12f : 0.0f; }));
   all.handle(all.executor.on_goal(goal_at(0.64)));
@@ -542,19 +555,24 @@ TEST(FootstepExecutor, RaisesTheViewsBesideAnObstacleTallerThanItStepsAtEveryOrE
 }
 
 TEST(FootstepExecutor, AlternateRaisedViewsRaiseEveryOtherStopOnOpenFloor) {
-  nav::FootstepExecutorOptions o;
+  auto o = fixed_views();
   o.alternate_raised_views = true;
   Harness h(o);
   h.set_map(map_of([](double, double) { return 0.0f; }));
   h.handle(h.executor.on_goal(goal_at(0.64)));
-  h.run(6.0);
+  h.run(9.0);
   h.handle(h.executor.on_plan(h.requests.at(0).id, straight_plan(8)));
   h.run(20.0);
-  std::vector<double> pitches;   // per stop: left view, right view, back to the centre
-  for (size_t i = 0; i + 2 < h.heads.size(); i += 3) pitches.push_back(h.heads[i].pitch);
+  // The first stop takes both pitches (raised left and right, low right and left, back to the
+  // centre raised), so that the next, low stop has a low cloud to be aligned to.
+  ASSERT_GE(h.heads.size(), 5u);
+  const std::vector<double> first{o.raised_head_pitch, o.raised_head_pitch, o.head_pitch, o.head_pitch, o.raised_head_pitch};
+  for (size_t i = 0; i < first.size(); ++i) EXPECT_NEAR(h.heads[i].pitch, first[i], 1e-9) << "first stop, motion " << i;
+  std::vector<double> pitches;   // per later stop: left view, right view, back to the centre
+  for (size_t i = first.size(); i + 2 < h.heads.size(); i += 3) pitches.push_back(h.heads[i].pitch);
   ASSERT_GE(pitches.size(), 4u);
   for (size_t i = 0; i < 4; ++i)
-    EXPECT_NEAR(pitches[i], i % 2 ? o.head_pitch : o.raised_head_pitch, 1e-9) << "stop " << i;
+    EXPECT_NEAR(pitches[i], i % 2 ? o.raised_head_pitch : o.head_pitch, 1e-9) << "stop " << i + 1;
   // Off (the default): open floor raises nothing.
   Harness low;
   low.set_map(map_of([](double, double) { return 0.0f; }));
@@ -562,7 +580,41 @@ TEST(FootstepExecutor, AlternateRaisedViewsRaiseEveryOtherStopOnOpenFloor) {
   low.run(6.0);
   low.handle(low.executor.on_plan(low.requests.at(0).id, straight_plan(8)));
   low.run(20.0);
-  for (const auto& head : low.heads) EXPECT_NEAR(head.pitch, nav::FootstepExecutorOptions{}.head_pitch, 1e-9);
+  for (const auto& head : low.heads) EXPECT_NEAR(head.pitch, o.head_pitch, 1e-9);
+}
+
+TEST(FootstepExecutor, AlternatingStopsKeepTheLastPitchAfterATurn) {
+  // An 86 deg turn in place, one step (14-29 deg) per stop: each stop keeps the last one's pitch,
+  // so that depth_odometry aligns its cloud to the previous one at that pitch (the one two stops
+  // back shares too little after two turns).
+  std::vector<nav::PlanStep> plan;
+  Foot f = Foot::left;
+  for (int i = 1; i <= 4; ++i, f = humanav::robot::other_foot(f)) {
+    const double yaw = std::min(i, 3) * 0.5, side = f == Foot::left ? 0.0475 : -0.0475;
+    plan.push_back({f, {-side * std::sin(yaw), side * std::cos(yaw), yaw}, 0, nav::StepAction::planar, 0});
+  }
+  for (double max_turn_deg : {10.0, 90.0}) {
+    nav::FootstepExecutorOptions o;
+    o.alternate_raised_views = true;
+    o.alternate_max_turn = max_turn_deg * M_PI / 180;
+    Harness h(o);
+    h.handle(h.executor.on_goal({1, {0, 0, 1.5}, 0.05, 0.1}));
+    h.run(9.0);
+    h.handle(h.executor.on_plan(h.requests.at(0).id, plan));
+    h.run(30.0);
+    EXPECT_EQ(h.executor.status().state, nav::NavState::succeeded) << h.executor.status().reason;
+    std::vector<double> pitches;   // per later stop: left view, right view, back to the centre
+    for (size_t i = 5; i + 2 < h.heads.size(); i += 3) pitches.push_back(h.heads[i].pitch);
+    ASSERT_GE(pitches.size(), 3u);
+    const auto kept = std::count_if(h.notes.begin(), h.notes.end(), [](const std::string& n) { return n.find("head pitch again") != std::string::npos; });
+    if (max_turn_deg < 20) {
+      for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(pitches[i], o.raised_head_pitch, 1e-9) << "stop " << i + 1;
+      EXPECT_GE(kept, 3);
+    } else {
+      for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(pitches[i], i % 2 ? o.raised_head_pitch : o.head_pitch, 1e-9) << "stop " << i + 1;
+      EXPECT_EQ(kept, 0);
+    }
+  }
 }
 
 TEST(FootstepExecutor, FailsWithTheReason) {
@@ -573,7 +625,7 @@ TEST(FootstepExecutor, FailsWithTheReason) {
     EXPECT_NE(h.executor.status().reason.find("goal refused"), std::string::npos);
   }
   {
-    nav::FootstepExecutorOptions o;
+    auto o = fixed_views();
     o.max_plan_failures = 2;
     Harness h(o);
     h.handle(h.executor.on_goal(goal_at(0.4)));
@@ -694,7 +746,7 @@ TEST(FootstepExecutor, AMidPlanPlanarStepFarBeyondTheLimitsIsClampedNotReplanned
 TEST(FootstepExecutor, PlansWhoseFirstStepTheFeetCannotMakeFailTheGoalInsteadOfLooping) {
   // A planner that shifted its start (the map refused the stance) answers every request with the
   // same plan, its first step 9.1 cm from the measured stance: no endless replanning.
-  nav::FootstepExecutorOptions o;
+  auto o = fixed_views();
   o.max_plan_failures = 3;
   Harness h(o);
   h.handle(h.executor.on_goal(goal_at(0.4)));
@@ -710,7 +762,7 @@ TEST(FootstepExecutor, PlansWhoseFirstStepTheFeetCannotMakeFailTheGoalInsteadOfL
 }
 
 TEST(FootstepExecutor, OptionsAreValidated) {
-  nav::FootstepExecutorOptions o;
+  auto o = fixed_views();
   EXPECT_EQ(nav::validate(o), "");
   o.steps_per_stop = 0;
   EXPECT_NE(nav::validate(o), "");

@@ -61,7 +61,9 @@ std::string validate(const FootstepExecutorOptions& o) {
   return "";
 }
 
-FootstepExecutor::FootstepExecutor(const FootstepExecutorOptions& options) : options_(options), look_pitch_(options.head_pitch) {}
+FootstepExecutor::FootstepExecutor(const FootstepExecutorOptions& options) : options_(options), schedule_(options) {
+  views_.pitch = options.head_pitch;
+}
 
 bool FootstepExecutor::active() const {
   return status_.state == NavState::planning || status_.state == NavState::executing || status_.state == NavState::replanning;
@@ -84,20 +86,34 @@ ExecutorOutput FootstepExecutor::fail(const std::string& why, ExecutorOutput out
   return set_state(NavState::failed, why, std::move(out));
 }
 
-HeadCommand FootstepExecutor::head(double yaw, double seconds) { return {++command_id_, yaw, look_pitch_, seconds}; }
+HeadCommand FootstepExecutor::head(double yaw, double seconds) { return {++command_id_, yaw, views_.pitch, seconds}; }
 
-// Stand (settle), look left, hold, sweep right, hold; with near views tilt down there, hold,
-// sweep left, hold; look back at the centre.
-std::vector<LookMotion> FootstepExecutor::look_motions() const {
+StopViews ViewSchedule::next(bool tall_obstacle, double turned) {
   const auto& o = options_;
-  const double left = look_yaw_ + o.view_yaw, right = look_yaw_ - o.view_yaw;
-  std::vector<LookMotion> m{{o.settle_s, left, look_pitch_, o.turn_s}};
-  m.push_back({m.back().at + o.turn_s + o.hold_s, right, look_pitch_, o.sweep_s});
-  if (o.near_views) {
-    m.push_back({m.back().at + o.sweep_s + o.hold_s, right, o.near_head_pitch, o.turn_s});
-    m.push_back({m.back().at + o.turn_s + o.hold_s, left, o.near_head_pitch, o.sweep_s});
+  StopViews v;
+  const bool keep = o.alternate_raised_views && looked_before_ && std::abs(turned) > o.alternate_max_turn;
+  v.kept_for_turn = keep && !tall_obstacle;
+  v.alternating = o.alternate_raised_views && (keep ? raised_last_ : !raised_last_);
+  v.raised = raised_last_ = tall_obstacle || v.alternating;
+  v.pitch = v.raised ? o.raised_head_pitch : o.head_pitch;
+  v.both_pitches = v.alternating && !looked_before_ && !o.near_views;
+  looked_before_ = true;
+  if (o.near_views) v.second_pitch = o.near_head_pitch;
+  else if (v.both_pitches) v.second_pitch = o.head_pitch;
+  return v;
+}
+
+// Stand (settle), look left, hold, sweep right, hold; with a second pitch tilt there, hold,
+// sweep left, hold; look back at the centre.
+std::vector<LookMotion> look_motions(const FootstepExecutorOptions& o, double centre_yaw, const StopViews& v) {
+  const double left = centre_yaw + o.view_yaw, right = centre_yaw - o.view_yaw;
+  std::vector<LookMotion> m{{o.settle_s, left, v.pitch, o.turn_s}};
+  m.push_back({m.back().at + o.turn_s + o.hold_s, right, v.pitch, o.sweep_s});
+  if (v.second_pitch) {
+    m.push_back({m.back().at + o.sweep_s + o.hold_s, right, *v.second_pitch, o.turn_s});
+    m.push_back({m.back().at + o.turn_s + o.hold_s, left, *v.second_pitch, o.sweep_s});
   }
-  m.push_back({m.back().at + m.back().seconds + o.hold_s, look_yaw_, look_pitch_, o.return_s});
+  m.push_back({m.back().at + m.back().seconds + o.hold_s, centre_yaw, v.pitch, o.return_s});
   return m;
 }
 
@@ -122,16 +138,22 @@ ExecutorOutput FootstepExecutor::start_looking(ExecutorOutput out) {
   phase_ = Phase::looking;
   phase_since_ns_ = now_ns_;
   look_stage_ = 0;
-  look_yaw_ = look_centre();
+  look_yaw_ = limited_view_turn(look_centre());
   // Raised views while a tall obstacle is beside the path, at every stop or alternating with low
   // ones that keep the floor near the feet in view (thesis 5.5).
-  const auto tall = options_.raise_every_stop || !raised_last_ ? tall_obstacle_ahead() : std::nullopt;
+  const auto tall = schedule_.tall_obstacle_counts() ? tall_obstacle_ahead() : std::nullopt;
   // Elsewhere every other stop raised too (alternate_raised_views): the far walls and objects in
   // those views fix the heading that treads and open floor leave to odometry.
-  const bool alternate = options_.alternate_raised_views && !raised_last_;
-  raised_last_ = tall.has_value() || alternate;
-  look_pitch_ = raised_last_ ? options_.raised_head_pitch : options_.head_pitch;
-  if (alternate && !tall) out.notes.push_back("raised views at this stop (every other stop)");
+  const double heading = feet_ ? feet_->centre().theta : 0;
+  const double turned = last_stop_heading_ ? geometry::normalize_angle(heading - *last_stop_heading_) : 0;
+  last_stop_heading_ = heading;
+  views_ = schedule_.next(tall.has_value(), turned);
+  if (views_.both_pitches)
+    out.notes.push_back("raised and low views at this first stop (every other stop raised from here on)");
+  else if (views_.kept_for_turn)
+    out.notes.push_back("the last stop's head pitch again: the body turned " + std::to_string(static_cast<int>(std::lround(turned * 180 / M_PI))) +
+                        " deg since it");
+  else if (views_.alternating && !tall) out.notes.push_back("raised views at this stop (every other stop)");
   if (tall) {
     char text[200];
     std::snprintf(text, sizeof text,
@@ -141,6 +163,20 @@ ExecutorOutput FootstepExecutor::start_looking(ExecutorOutput out) {
     out.notes.push_back(text);
   }
   return out;
+}
+
+/// `look_yaw` (relative to the body), turned back so that the views' centre in the plan frame
+/// moves at most max_view_turn_per_stop from the last stop's; remembers the centre.
+double FootstepExecutor::limited_view_turn(double look_yaw) {
+  const double heading = feet_ ? feet_->centre().theta : 0, limit = options_.max_view_turn_per_stop;
+  if (last_view_heading_) {
+    const double turn = geometry::normalize_angle(heading + look_yaw - *last_view_heading_);
+    if (std::abs(turn) > limit)
+      look_yaw = std::clamp(geometry::normalize_angle(*last_view_heading_ + std::copysign(limit, turn) - heading),
+                            -options_.max_travel_look_yaw, options_.max_travel_look_yaw);
+  }
+  last_view_heading_ = heading + look_yaw;
+  return look_yaw;
 }
 
 /// One past the last of the plan's next landings within look_ahead of the feet's centre.

@@ -193,7 +193,9 @@ void write_json(const ClutterDriftResult& r, const Summary& s, const humanav::be
       << "  \"aligned_stops\": " << s.aligned << ",\n  \"fallback_stops\": " << s.fallbacks << ",\n"
       << "  \"same_place_stops\": " << s.same_place << ",\n"
       << "  \"height_edges\": " << (o.depth.height_edges.enabled ? "true" : "false") << ",\n"
-      << "  \"alternate_raised_views\": " << (o.alternate_raised_views ? "true" : "false") << ",\n"
+      << "  \"alternate_raised_views\": " << (o.views.alternate_raised_views ? "true" : "false") << ",\n"
+      << "  \"max_inlier_rms\": " << o.depth.aligner.max_inlier_rms << ",\n"
+      << "  \"noise_reference_range\": " << o.depth.aligner.noise_reference_range << ",\n"
       << "  \"height_edge_refined_stops\": " << s.edge_refined << ",\n"
       << "  \"retry_correspondence_distance\": " << o.depth.aligner.retry_correspondence_distance << ",\n"
       << "  \"retried_stops\": " << s.retried << ",\n"
@@ -268,13 +270,16 @@ int main(int argc, char** argv) {
   app.add_option("--transformation-epsilon", options.depth.aligner.transformation_epsilon,
                  "GICP stops when an iteration moves the translation less than this (m; AlignerOptions::transformation_epsilon)");
   app.add_option("--max-iterations", options.depth.aligner.max_iterations, "GICP's outer iterations at most (AlignerOptions::max_iterations)");
-  double head_pitch_deg = options.head_pitch * 180 / M_PI;
+  double head_pitch_deg = options.views.head_pitch * 180 / M_PI;
   app.add_option("--head-pitch", head_pitch_deg, "HeadPitch of the views (deg; 20 + the mount's 30 = 50 down, thesis 5.5 and the navigator's; 5: 35 down; -10: raised views)");
-  app.add_flag("--alternate-raised-views", options.alternate_raised_views,
-               "every other stop's views 20 deg down (the navigator's footsteps.alternate_raised_views)");
-  app.add_flag("--near-views", options.near_views, "a second pair of views 50 deg down per stop, for the heightmap (the navigator's footsteps.near_views)");
+  app.add_flag("--alternate-raised-views", options.views.alternate_raised_views,
+               "every other stop's views 20 deg down, the first stop both (the navigator's footsteps.alternate_raised_views)");
+  app.add_flag("--near-views", options.views.near_views, "a second pair of views 50 deg down per stop, for the heightmap (the navigator's footsteps.near_views)");
   app.add_option("--resolution", options.heightmap_resolution, "heightmap resolution (m)");
   app.add_flag("--no-plain", no_plain, "skip the plain-GICP baseline");
+  app.add_option("--max-inlier-rms", options.depth.aligner.max_inlier_rms, "m: RMS of the overlapping points, worse: odometry (AlignerOptions::max_inlier_rms)");
+  app.add_option("--noise-reference-range", options.depth.aligner.noise_reference_range,
+                 "m: farther points' distances count in units of (d / this)^2 in the fit test (0: off)");
   app.add_option("--degeneracy-ratio", options.depth.aligner.degeneracy_ratio, "degeneracy-aware remapping threshold (0: off)");
   app.add_option("--model-clouds", options.depth.model_clouds, "clouds in the local target model (1: previous cloud only, thesis 5.1)");
   bool planar = false;
@@ -298,7 +303,7 @@ int main(int argc, char** argv) {
   bool no_free_space = false;
   app.add_flag("--no-free-space", no_free_space, "the heightmap keeps cells that rays pass under (HeightFilterOptions::free_space_band 0)");
   CLI11_PARSE(app, argc, argv);
-  options.head_pitch = head_pitch_deg * M_PI / 180;
+  options.views.head_pitch = head_pitch_deg * M_PI / 180;
   options.free_space = !no_free_space;
   options.depth.hold_floor_height = !no_hold_floor;
   options.depth.height_edges.enabled = !no_height_edges;

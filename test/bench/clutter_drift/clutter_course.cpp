@@ -251,7 +251,7 @@ class Course {
   }
 
   // ---- motions ----
-  void look(double yaw, double seconds) { look(yaw, options_.head_pitch, seconds); }
+  void look(double yaw, double seconds) { look(yaw, options_.views.head_pitch, seconds); }
   void look(double yaw, double pitch, double seconds) {
     sim::JointTrajectory t;
     t.id = ++command_id_;
@@ -261,24 +261,20 @@ class Course {
     run_until_still(seconds + 2);
   }
 
-  /// Thesis 5.5: wait, look left, look right (then right and left again at near_head_pitch),
-  /// look ahead again: the navigator's FootstepExecutor::look_motions.
+  /// Thesis 5.5: the navigator's stop (navigator::look_motions): wait, look left, look right
+  /// (then right and left again at a second pitch), look ahead again, each motion held.
   void capture() {
-    const double yaw = options_.depth.views.view_yaw;
-    raised_last_ = options_.alternate_raised_views && !raised_last_;
-    const double pitch = raised_last_ ? options_.raised_head_pitch : options_.head_pitch;
-    run_for(0.3);
-    look(yaw, pitch, 0.6);
-    run_for(0.8);
-    look(-yaw, pitch, 1.0);
-    run_for(0.8);
-    if (options_.near_views) {
-      look(-yaw, options_.near_head_pitch, 0.6);
-      run_for(0.8);
-      look(yaw, options_.near_head_pitch, 1.0);
-      run_for(0.8);
+    const auto& o = options_.views;
+    // The feet's heading, as the navigator's (FootstepExecutor::start_looking).
+    const double heading = navigator::Feet{sole(Foot::left), sole(Foot::right)}.centre().theta;
+    const double turned = last_stop_heading_ ? geometry::normalize_angle(heading - *last_stop_heading_) : 0;
+    last_stop_heading_ = heading;
+    const auto motions = navigator::look_motions(o, 0.0, schedule_.next(false, turned));
+    run_for(o.settle_s);
+    for (size_t i = 0; i < motions.size(); ++i) {
+      look(motions[i].yaw, motions[i].pitch, motions[i].seconds);
+      if (i + 1 < motions.size()) run_for(o.hold_s);
     }
-    look(0.0, 0.5);
   }
 
   /// The target on the course line, clipped to the planar step limits (docs/walking.md) relative
@@ -354,7 +350,8 @@ class Course {
   Eigen::Vector2d last_midpoint_;
   double walked_ = 0;
   uint32_t command_id_ = 0;
-  bool raised_last_ = false;   // the last stop's views were raised (alternate_raised_views)
+  navigator::ViewSchedule schedule_{options_.views};
+  std::optional<double> last_stop_heading_;
   bool verbose_ = std::getenv("HUMANAV_BENCH_VERBOSE") != nullptr;
   std::string last_not_used_;
 };

@@ -13,6 +13,7 @@
 
 #include <humanav/depth_odometry/depth_odometry.hpp>
 #include <humanav/grid/height_grid.hpp>
+#include <humanav/navigator/footstep_executor.hpp>
 
 #include <cstdint>
 #include <string>
@@ -24,14 +25,10 @@ struct ClutterDriftOptions {
   uint64_t seed = 1;
   bool free_space = true;                  // the heightmap clears cells rays pass under (HeightFilterOptions::free_space_band)
   std::string world = "clutter_course";
-  double head_pitch = 20.0 * M_PI / 180;   // + the RGB-D mount's 30 deg = 50 deg down (thesis 5.5; the navigator's)
-  // A second pair of views per stop at near_head_pitch, for the heightmap (the navigator's
-  // footsteps.near_views): depth_odometry takes it for the same place.
-  bool near_views = false;
-  double near_head_pitch = 20.0 * M_PI / 180;
-  // Every other stop's views at raised_head_pitch (the navigator's footsteps.alternate_raised_views).
-  bool alternate_raised_views = false;
-  double raised_head_pitch = -10.0 * M_PI / 180;
+  // The navigator's stop views (head_pitch, alternate_raised_views, raised_head_pitch, near_views,
+  // view and hold times): each stop looks as navigator::look_motions says, with the pitches of
+  // navigator::ViewSchedule (no tall obstacle is checked: the course is scripted).
+  navigator::FootstepExecutorOptions views;   // alternate_raised_views: off, as the navigator's
   double heightmap_resolution = 0.004;     // thesis 5.5.1
   bool plain_gicp = true;                  // the side-by-side baseline
   depth_odometry::DepthOdometryOptions depth;

@@ -82,6 +82,11 @@ struct FootstepExecutorOptions {
   // aside), the robot faces the passage's wall inside the camera's 0.5 m minimum range: the views
   // look along the way, up to max_travel_look_yaw (depth_odometry's views.max_centre_yaw must allow it).
   double max_travel_look_yaw = 70.0 * M_PI / 180;
+  // The views' centre in the plan frame (body heading + look yaw) turns at most this far from one
+  // stop to the next: depth_odometry aligns each stop's cloud to the last one's, and a view that
+  // swings from ahead to along the way (45-70 deg) while the body turns shares too little with it
+  // (clutter_passage: stops refused turning toward the slot, each keeping the turn's slip).
+  double max_view_turn_per_stop = 30.0 * M_PI / 180;
   double travel_look_distance = 0.3;              // m
   double sideways_bearing = 45.0 * M_PI / 180;
   // Raised views: at 50 deg down the camera sees nothing above ~0.2 m beyond its minimum range,
@@ -100,7 +105,15 @@ struct FootstepExecutorOptions {
   // Every other stop raised wherever the robot walks (beside tall obstacles as above): the low
   // stops keep the floor near the feet in view, the raised ones see the walls 1-2 m away, which
   // fix the heading on treads and open floor (humanav_bench_clutter_drift --alternate-raised-views).
+  // The executor's first stop takes a second pair at head_pitch after its raised one, so that the
+  // next stop's low cloud has a low cloud to be aligned to (depth_odometry keeps a same-place
+  // cloud at a new pitch as that pitch's target).
   bool alternate_raised_views = false;
+  // Alternating, a cloud's target at its own pitch is two stops old: turning (up to
+  // max_turn_per_stop per stop) it has turned twice as far as the previous stop's cloud, and a
+  // refused stop keeps the turn's slip (and maps what it sees that far off). A stop whose heading
+  // differs from the last stop's by more than this keeps the last stop's pitch.
+  double alternate_max_turn = 10.0 * M_PI / 180;
   double look_ahead = 1.0;                       // m of the remaining plan searched for unknown cells
   double settle_s = 0.3;                         // after a chunk before the head turns (the views wait 0.5 s, 5.5)
   double turn_s = 0.6, hold_s = 0.8, sweep_s = 1.0, return_s = 0.5;   // head motion and view times
@@ -146,6 +159,38 @@ struct HeadCommand {
 struct LookMotion {
   double at = 0, yaw = 0, pitch = 0, seconds = 0;
 };
+
+/// The head pitches of one stop's views.
+struct StopViews {
+  double pitch = 0;                    // the pair depth_odometry aligns
+  std::optional<double> second_pitch;  // a second pair right after (near_views, or the first alternating stop's low pair)
+  bool raised = false;                 // pitch is raised_head_pitch
+  bool alternating = false;            // raised by alternate_raised_views
+  bool kept_for_turn = false;          // alternating, but the last stop's pitch kept after a turn (alternate_max_turn)
+  bool both_pitches = false;           // the first alternating stop: raised, then low
+};
+
+/// Which pitches each stop's views take (thesis 5.5 and the raised views): shared by the executor
+/// and the drift bench, so that the bench measures the navigator's view sequence.
+class ViewSchedule {
+ public:
+  explicit ViewSchedule(const FootstepExecutorOptions& options) : options_(options) {}
+  /// Whether a tall obstacle beside the path can raise the next stop (raise_every_stop, or the
+  /// last stop was low).
+  bool tall_obstacle_counts() const { return options_.raise_every_stop || !raised_last_; }
+  /// The next stop's views, raised beside a tall obstacle or (alternate_raised_views) every other
+  /// stop; `turned`: rad the heading changed since the last stop (alternate_max_turn).
+  StopViews next(bool tall_obstacle, double turned = 0);
+
+ private:
+  FootstepExecutorOptions options_;
+  bool raised_last_ = false;
+  bool looked_before_ = false;
+};
+
+/// A stop's head motions from its start: settle, left, right (and right, left at the second
+/// pitch), back to centre_yaw; each after the previous one's motion and hold_s.
+std::vector<LookMotion> look_motions(const FootstepExecutorOptions& options, double centre_yaw, const StopViews& views);
 
 struct FootstepCommandOut {
   uint32_t id = 0;
@@ -212,11 +257,11 @@ class FootstepExecutor {
   bool in_t_posture() const { return next_ > 0 && plan_[next_ - 1].action == StepAction::t_step; }
   bool at_goal() const;
   double look_centre() const;
+  double limited_view_turn(double look_yaw);
   size_t look_ahead_end() const;   // needs feet_
   std::optional<TallCell> tall_obstacle_ahead() const;
   HeadCommand head(double yaw, double seconds);
-  /// The stop's head motions: left, right (and right, left at near_head_pitch), back to the centre.
-  std::vector<LookMotion> look_motions() const;
+  std::vector<LookMotion> look_motions() const { return navigator::look_motions(options_, look_yaw_, views_); }
 
   FootstepExecutorOptions options_;
   Status status_;
@@ -228,8 +273,10 @@ class FootstepExecutor {
   int64_t unanswered_since_ns_ = -1;   // the first plan request of those not answered yet (-1: none)
   int look_stage_ = 0;
   double look_yaw_ = 0;                // centre of the current views
-  double look_pitch_ = 0;              // head pitch of the current views
-  bool raised_last_ = false;           // the last stop's views were raised
+  ViewSchedule schedule_;
+  StopViews views_;                    // of the current stop
+  std::optional<double> last_stop_heading_;   // the feet's heading when the last stop's views began
+  std::optional<double> last_view_heading_;   // the last stop's views' centre in the plan frame
   int rejections_ = 0;                 // consecutive chunks the walking controller rejected
   std::optional<Feet> feet_;
   std::shared_ptr<const grid::HeightGrid> map_;
