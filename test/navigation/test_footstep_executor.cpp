@@ -772,4 +772,7 @@ TEST(FootstepExecutor, OptionsAreValidated) {
   o = {};
   o.raised_head_pitch = -45 * M_PI / 180;   // beyond HeadPitch's range
   EXPECT_NE(nav::validate(o), "");
+  o = {};
+  o.max_view_turn_per_stop = 0;
+  EXPECT_NE(nav::validate(o), "");
 }

@@ -58,6 +58,8 @@ std::string validate(const FootstepExecutorOptions& o) {
   if (!(o.max_travel_look_yaw >= 0 && o.max_travel_look_yaw + o.view_yaw < 2.0))
     return "max_travel_look_yaw + view_yaw must stay within the head's yaw range (2.0 rad)";
   if (!(o.travel_look_distance > 0) || !(o.sideways_bearing > 0)) return "travel_look_distance and sideways_bearing must be positive";
+  if (!(o.max_view_turn_per_stop > 0) || !(o.alternate_max_turn >= 0))
+    return "max_view_turn_per_stop must be positive and alternate_max_turn >= 0";
   return "";
 }
 
