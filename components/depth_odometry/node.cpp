@@ -52,6 +52,8 @@ dodo::DepthOdometryOptions read_options(humanav::runtime::Params& p) {
   o.level_with_floor = p.get("level_with_floor", o.level_with_floor, "rotate the estimate so that the floor found is level");
   o.match_view_pitch = p.get("match_view_pitch", o.match_view_pitch,
                              "a raised cloud's target also holds the newest earlier cloud at its head pitch");
+  o.align_stop_pairs = p.get("align_stop_pairs", o.align_stop_pairs,
+                             "a stop's second pair at another pitch: both pairs aligned as one to the last such stop's");
   o.tilt_from_floor = p.get("tilt_from_floor", o.tilt_from_floor,
                             "where the robot's floor is found, level the guess and let GICP solve x, y, z and yaw only");
   o.hold_floor_height = p.get("hold_floor_height", o.hold_floor_height,
@@ -129,8 +131,10 @@ struct DepthOdometryNode {
     if (s.first)
       component.log().info("first combined cloud ({} points) anchors the corrected frame at ({:.3f}, {:.3f})", s.points, p.x(), p.y());
     else if (s.same_place)
-      component.log().info("views again where the last stop was: its correction holds, torso ({:.3f}, {:.3f}){}", p.x(), p.y(),
+      component.log().info("views again where the last stop was{}, torso ({:.3f}, {:.3f}){}",
+                           s.pair_aligned ? ": both pairs aligned as one to the last stop's" : ": its correction holds", p.x(), p.y(),
                            s.pitch_target ? "; kept as the target for the next cloud at this head pitch" : "");
+    if (!s.pair_failure.empty()) component.log().warn("both pairs of this stop not aligned as one: {}", s.pair_failure);
     else if (!s.fallback.empty())
       component.log().warn("alignment not used, odometry for this step: {} (levelled {:.2f} deg, floor held {:+.1f} mm)", s.fallback,
                            s.levelled * 180 / M_PI, 1e3 * s.floor_held);

@@ -285,6 +285,32 @@ TEST_F(Fixture, ASamePlaceCloudAtANewPitchIsThatPitchsTarget) {
   }
 }
 
+TEST_F(Fixture, BothPairsOfAStopAreAlignedAsOneToTheLastStops) {
+  // Two stops, each a raised pair and then a low pair at the same place (align_stop_pairs); the
+  // second stop's odometry is 3 cm long. The raised pair's alignment recovers it, and the two
+  // pairs as one against the last stop's two keep it; the model's cloud follows.
+  const auto world = test::cluttered_world();
+  dodo::DepthOdometryOptions o;
+  o.align_stop_pairs = true;
+  dodo::DepthOdometry d(model, o);
+  const auto pair_at = [&](int64_t t0, const Pose3& odom, const Pose3& truth) {
+    feeder.head_pitch = -10 * M_PI / 180;
+    const auto first = stop(d, t0, world, odom, truth);
+    feeder.head_pitch = 20 * M_PI / 180;
+    const auto second = stop(d, t0 + 1610 * kSecond / 1000, world, odom, truth);
+    EXPECT_EQ(first.size(), 1u);
+    EXPECT_EQ(second.size(), 1u);
+    return second.empty() ? dodo::OdometryStep{} : second[0];
+  };
+  const auto at_start = pair_at(kSecond, standing(0, 0, 0), standing(0, 0, 0));
+  EXPECT_TRUE(at_start.same_place);
+  EXPECT_FALSE(at_start.pair_aligned) << "nothing to align to yet";
+  const auto next = pair_at(8 * kSecond, standing(0.13, 0, 0), standing(0.1, 0, 0));
+  EXPECT_TRUE(next.pair_aligned) << next.pair_failure;
+  EXPECT_NEAR(next.estimate.translation().x(), 0.1, 0.01);
+  EXPECT_NEAR(d.correction().translation().x(), -0.03, 0.01);
+}
+
 TEST_F(Fixture, AFeaturelessFloorFallsBackToOdometryAndSaysWhy) {
   dodo::DepthOdometry d(model);
   const test::SyntheticWorld floor_only;

@@ -177,6 +177,35 @@ bool DepthOdometry::keep_as_pitch_target(const CombinedCloud& cloud) {
   return true;
 }
 
+void DepthOdometry::align_stop_pair(const CombinedCloud& cloud, OdometryStep& s) {
+  if (!stop_first_ || options_.views.same_angle(stop_first_pitch_, cloud.head_pitch)) return;
+  PreparedCloud second = aligner_.prepare(*cloud.points, cloud.stance_sole_in_odom.translation().z());
+  aligner_.ensure_covariances(second);
+  aligner_.ensure_covariances(*stop_first_);
+  PreparedCloud both = Aligner::merged({&*stop_first_, &second});
+  const PreparedCloud first = std::move(*stop_first_);
+  stop_first_.reset();
+  if (previous_pair_) {
+    aligner_.set_estimate_tilt(false);   // the first pair's levelled tilt stays
+    Alignment a = aligner_.align(both, *previous_pair_, correction_, correction_ * cloud.torso_in_odom.translation(), false);
+    aligner_.set_estimate_tilt(options_.aligner.estimate_tilt);
+    const geometry::Pose3 from = correction_ * cloud.torso_in_odom, to = a.transform * cloud.torso_in_odom;
+    s.pair_failure = a.failure.empty() ? jump_too_large(from, to, geometry::Pose3::Identity()) : a.failure;
+    if (s.pair_failure.empty()) {
+      a.transform.translation().z() = correction_.translation().z();   // the floor's height (hold_floor) stays
+      correction_ = a.transform;
+      s.pair_aligned = true;
+      s.correction = correction_;
+      s.estimate = correction_ * cloud.torso_in_odom;
+      s.stance_sole = correction_ * cloud.stance_sole_in_odom;
+      model_.front() = Aligner::transformed(first, correction_);
+      target_.reset();
+    }
+    s.alignment = std::move(a);
+  }
+  previous_pair_ = Aligner::transformed(both, correction_);
+}
+
 PreparedCloud& DepthOdometry::target_for(double head_pitch, size_t& clouds) {
   const auto same = [&](double p) { return options_.views.same_angle(p, head_pitch); };
   const bool with_other = options_.match_view_pitch && other_pitch_ && same(other_pitch_value_) &&
@@ -251,6 +280,7 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
     s.estimate = correction_ * cloud.torso_in_odom;
     s.stance_sole = correction_ * cloud.stance_sole_in_odom;
     s.pitch_target = keep_as_pitch_target(cloud);
+    if (options_.align_stop_pairs) align_stop_pair(cloud, s);
     return s;
   }
   const double t0 = process::thread_cpu_seconds();
@@ -293,7 +323,9 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
   s.correction = correction_;
   s.estimate = correction_ * cloud.torso_in_odom;
   s.stance_sole = correction_ * cloud.stance_sole_in_odom;
+  if (options_.align_stop_pairs) stop_first_ = prepared, stop_first_pitch_ = cloud.head_pitch;
   const bool added = add_to_model(std::move(prepared), cloud.head_pitch);
+  if (!added) stop_first_.reset();
   update_anchors(s, cloud.head_pitch, added);
   return s;
 }

@@ -274,6 +274,8 @@ int main(int argc, char** argv) {
   app.add_option("--head-pitch", head_pitch_deg, "HeadPitch of the views (deg; 20 + the mount's 30 = 50 down, thesis 5.5 and the navigator's; 5: 35 down; -10: raised views)");
   app.add_flag("--alternate-raised-views", options.views.alternate_raised_views,
                "every other stop's views 20 deg down, the first stop both (the navigator's footsteps.alternate_raised_views)");
+  app.add_flag("--align-stop-pairs", options.depth.align_stop_pairs,
+               "with --near-views: both pairs of a stop aligned as one to the last stop's (DepthOdometryOptions::align_stop_pairs)");
   app.add_flag("--near-views", options.views.near_views, "a second pair of views 50 deg down per stop, for the heightmap (the navigator's footsteps.near_views)");
   app.add_option("--resolution", options.heightmap_resolution, "heightmap resolution (m)");
   app.add_flag("--no-plain", no_plain, "skip the plain-GICP baseline");

@@ -60,6 +60,11 @@ struct DepthOdometryOptions {
   // A cloud at the same place as the last stop but at a pitch the model lacks (the navigator's
   // first stop takes both pitches) is kept as that pitch's target, placed by the current correction.
   bool match_view_pitch = true;
+  // A stop with a second pair at another pitch (the navigator's near_views): true aligns both
+  // pairs as one cloud to the last such stop's two (x, y, z and yaw from the first pair's result;
+  // z is kept), so that what one pitch leaves free the other fixes (raised views: the walls' yaw;
+  // 50 deg: the bar's distance). The cloud at the first pair's place in the model follows.
+  bool align_stop_pairs = false;
   // FK odometry's height drifts by up to 1 cm per stop on flat floor (3.3 cm over 0.6 m on the
   // clutter course), and with the ground removed GICP sees the height only on the tops of
   // obstacles. true: when odometry moved the floor under the robot by at most max_floor_change
@@ -106,6 +111,8 @@ struct OdometryStep {
   bool first = false;                            // the first cloud: x_0 = x_hat_0, nothing to align
   bool same_place = false;                       // the robot has not moved since the last stop: its correction holds
   bool pitch_target = false;                     // same place, a head pitch the model lacks: kept as that pitch's target
+  bool pair_aligned = false;                     // same place: both pairs aligned as one (align_stop_pairs)
+  std::string pair_failure;                      // why that alignment was not used
   bool aligned = false;                          // GICP was used
   bool reanchored = false;                       // aligned to the anchor before a fallback (reanchor_stops)
   double reanchor_yaw = 0;                       // rad the anchor's result turned the chain's
@@ -167,6 +174,8 @@ class DepthOdometry {
   /// A same-place cloud at a head pitch neither the model nor the kept other-pitch cloud has
   /// becomes that pitch's target (match_view_pitch); true when it did.
   bool keep_as_pitch_target(const CombinedCloud& cloud);
+  /// align_stop_pairs: both pairs of this stop as one cloud against the last stop's two.
+  void align_stop_pair(const CombinedCloud& cloud, OdometryStep& s);
   /// The target for a cloud at `head_pitch`: the model, and the newest earlier cloud at that pitch.
   PreparedCloud& target_for(double head_pitch, size_t& clouds);
   /// After a fallback: aligns `prepared` to the anchor at its pitch and, when that fits, takes it.
@@ -195,6 +204,9 @@ class DepthOdometry {
   std::optional<double> floor_height_;            // of the floor under the last stop's stance sole, corrected frame
   double last_below_sole_ = 0;                    // how far the last floor seen lay below odometry's stance sole
   pcl::PointCloud<pcl::PointXYZ>::Ptr previous_raw_;   // the last combined cloud, corrected frame (height edges)
+  std::optional<PreparedCloud> stop_first_;       // this stop's first pair, odom frame (align_stop_pairs), in the model's front
+  double stop_first_pitch_ = 0;
+  std::optional<PreparedCloud> previous_pair_;    // the last stop's two pairs, corrected frame
   std::vector<Anchor> anchors_;                   // per head pitch, the newest cloud placed without a fallback since
   int stops_since_fallback_ = -1;                 // -1: none pending, else clouds since the fallback
 };
