@@ -196,6 +196,8 @@ void write_json(const ClutterDriftResult& r, const Summary& s, const humanav::be
       << "  \"alternate_raised_views\": " << (o.views.alternate_raised_views ? "true" : "false") << ",\n"
       << "  \"max_inlier_rms\": " << o.depth.aligner.max_inlier_rms << ",\n"
       << "  \"noise_reference_range\": " << o.depth.aligner.noise_reference_range << ",\n"
+      << "  \"align_stop_pairs\": " << (o.depth.align_stop_pairs ? "true" : "false") << ",\n"
+      << "  \"head_pitch_deg\": " << o.views.head_pitch * 180 / M_PI << ",\n  \"near_views\": " << (o.views.near_views ? "true" : "false") << ",\n"
       << "  \"height_edge_refined_stops\": " << s.edge_refined << ",\n"
       << "  \"retry_correspondence_distance\": " << o.depth.aligner.retry_correspondence_distance << ",\n"
       << "  \"retried_stops\": " << s.retried << ",\n"
