@@ -90,10 +90,12 @@ ExecutorOutput FootstepExecutor::fail(const std::string& why, ExecutorOutput out
 
 HeadCommand FootstepExecutor::head(double yaw, double seconds) { return {++command_id_, yaw, views_.pitch, seconds}; }
 
-StopViews ViewSchedule::next(bool tall_obstacle, double turned) {
+StopViews ViewSchedule::next(bool tall_obstacle, double heading) {
   const auto& o = options_;
   StopViews v;
-  const bool keep = o.alternate_raised_views && looked_before_ && std::abs(turned) > o.alternate_max_turn;
+  v.turned = looked_before_ ? geometry::normalize_angle(heading - last_heading_) : 0;
+  last_heading_ = heading;
+  const bool keep = o.alternate_raised_views && looked_before_ && std::abs(v.turned) > o.alternate_max_turn;
   v.kept_for_turn = keep && !tall_obstacle;
   v.alternating = o.alternate_raised_views && (keep ? raised_last_ : !raised_last_);
   v.raised = raised_last_ = tall_obstacle || v.alternating;
@@ -146,14 +148,11 @@ ExecutorOutput FootstepExecutor::start_looking(ExecutorOutput out) {
   const auto tall = schedule_.tall_obstacle_counts() ? tall_obstacle_ahead() : std::nullopt;
   // Elsewhere every other stop raised too (alternate_raised_views): the far walls and objects in
   // those views fix the heading that treads and open floor leave to odometry.
-  const double heading = feet_ ? feet_->centre().theta : 0;
-  const double turned = last_stop_heading_ ? geometry::normalize_angle(heading - *last_stop_heading_) : 0;
-  last_stop_heading_ = heading;
-  views_ = schedule_.next(tall.has_value(), turned);
+  views_ = schedule_.next(tall.has_value(), feet_ ? feet_->centre().theta : 0);
   if (views_.both_pitches)
     out.notes.push_back("raised and low views at this first stop (every other stop raised from here on)");
   else if (views_.kept_for_turn)
-    out.notes.push_back("the last stop's head pitch again: the body turned " + std::to_string(static_cast<int>(std::lround(turned * 180 / M_PI))) +
+    out.notes.push_back("the last stop's head pitch again: the body turned " + std::to_string(static_cast<int>(std::lround(views_.turned * 180 / M_PI))) +
                         " deg since it");
   else if (views_.alternating && !tall) out.notes.push_back("raised views at this stop (every other stop)");
   if (tall) {

@@ -267,9 +267,7 @@ class Course {
     const auto& o = options_.views;
     // The feet's heading, as the navigator's (FootstepExecutor::start_looking).
     const double heading = navigator::Feet{sole(Foot::left), sole(Foot::right)}.centre().theta;
-    const double turned = last_stop_heading_ ? geometry::normalize_angle(heading - *last_stop_heading_) : 0;
-    last_stop_heading_ = heading;
-    const auto motions = navigator::look_motions(o, 0.0, schedule_.next(false, turned));
+    const auto motions = navigator::look_motions(o, 0.0, schedule_.next(false, heading));
     run_for(o.settle_s);
     for (size_t i = 0; i < motions.size(); ++i) {
       look(motions[i].yaw, motions[i].pitch, motions[i].seconds);
@@ -351,7 +349,6 @@ class Course {
   double walked_ = 0;
   uint32_t command_id_ = 0;
   navigator::ViewSchedule schedule_{options_.views};
-  std::optional<double> last_stop_heading_;
   bool verbose_ = std::getenv("HUMANAV_BENCH_VERBOSE") != nullptr;
   std::string last_not_used_;
 };

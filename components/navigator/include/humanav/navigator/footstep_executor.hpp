@@ -168,6 +168,7 @@ struct StopViews {
   bool alternating = false;            // raised by alternate_raised_views
   bool kept_for_turn = false;          // alternating, but the last stop's pitch kept after a turn (alternate_max_turn)
   bool both_pitches = false;           // the first alternating stop: raised, then low
+  double turned = 0;                   // rad the heading changed since the last stop
 };
 
 /// Which pitches each stop's views take (thesis 5.5 and the raised views): shared by the executor
@@ -179,13 +180,14 @@ class ViewSchedule {
   /// last stop was low).
   bool tall_obstacle_counts() const { return options_.raise_every_stop || !raised_last_; }
   /// The next stop's views, raised beside a tall obstacle or (alternate_raised_views) every other
-  /// stop; `turned`: rad the heading changed since the last stop (alternate_max_turn).
-  StopViews next(bool tall_obstacle, double turned = 0);
+  /// stop; `heading`: the feet's at this stop (a turn since the last one: alternate_max_turn).
+  StopViews next(bool tall_obstacle, double heading);
 
  private:
   FootstepExecutorOptions options_;
   bool raised_last_ = false;
   bool looked_before_ = false;
+  double last_heading_ = 0;
 };
 
 /// A stop's head motions from its start: settle, left, right (and right, left at the second
@@ -275,7 +277,6 @@ class FootstepExecutor {
   double look_yaw_ = 0;                // centre of the current views
   ViewSchedule schedule_;
   StopViews views_;                    // of the current stop
-  std::optional<double> last_stop_heading_;   // the feet's heading when the last stop's views began
   std::optional<double> last_view_heading_;   // the last stop's views' centre in the plan frame
   int rejections_ = 0;                 // consecutive chunks the walking controller rejected
   std::optional<Feet> feet_;
