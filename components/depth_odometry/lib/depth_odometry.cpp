@@ -163,24 +163,24 @@ bool DepthOdometry::add_to_model(PreparedCloud&& cloud, double head_pitch) {
   return true;
 }
 
-bool DepthOdometry::keep_as_pitch_target(const CombinedCloud& cloud) {
+void DepthOdometry::same_place_cloud(const CombinedCloud& cloud, OdometryStep& s) {
   const auto same = [&](double p) { return options_.views.same_angle(p, cloud.head_pitch); };
-  if (!options_.match_view_pitch || std::any_of(model_pitch_.begin(), model_pitch_.end(), same) ||
-      (other_pitch_ && same(other_pitch_value_)))
-    return false;
+  const bool new_pitch = options_.match_view_pitch && std::none_of(model_pitch_.begin(), model_pitch_.end(), same) &&
+                         !(other_pitch_ && same(other_pitch_value_));
+  const bool pair = options_.align_stop_pairs && stop_first_ && !same(stop_first_pitch_);
+  if (!new_pitch && !pair) return;
   PreparedCloud prepared = aligner_.prepare(*cloud.points, cloud.stance_sole_in_odom.translation().z());
   aligner_.ensure_covariances(prepared);
-  if (!prepared.covariances) return false;   // too few points to be a target
-  other_pitch_ = Aligner::transformed(prepared, correction_);
-  other_pitch_value_ = cloud.head_pitch;
-  target_.reset();
-  return true;
+  if (new_pitch && prepared.covariances) {   // (without them: too few points to be a target)
+    other_pitch_ = Aligner::transformed(prepared, correction_);
+    other_pitch_value_ = cloud.head_pitch;
+    target_.reset();
+    s.pitch_target = true;
+  }
+  if (pair) align_stop_pair(std::move(prepared), cloud, s);
 }
 
-void DepthOdometry::align_stop_pair(const CombinedCloud& cloud, OdometryStep& s) {
-  if (!stop_first_ || options_.views.same_angle(stop_first_pitch_, cloud.head_pitch)) return;
-  PreparedCloud second = aligner_.prepare(*cloud.points, cloud.stance_sole_in_odom.translation().z());
-  aligner_.ensure_covariances(second);
+void DepthOdometry::align_stop_pair(PreparedCloud&& second, const CombinedCloud& cloud, OdometryStep& s) {
   aligner_.ensure_covariances(*stop_first_);
   PreparedCloud both = Aligner::merged({&*stop_first_, &second});
   const PreparedCloud first = std::move(*stop_first_);
@@ -279,8 +279,7 @@ OdometryStep DepthOdometry::process(const CombinedCloud& cloud) {
     s.correction = correction_;
     s.estimate = correction_ * cloud.torso_in_odom;
     s.stance_sole = correction_ * cloud.stance_sole_in_odom;
-    s.pitch_target = keep_as_pitch_target(cloud);
-    if (options_.align_stop_pairs) align_stop_pair(cloud, s);
+    same_place_cloud(cloud, s);
     return s;
   }
   const double t0 = process::thread_cpu_seconds();

@@ -171,11 +171,12 @@ class DepthOdometry {
   bool add_to_model(PreparedCloud&& cloud, double head_pitch);
   /// Takes from the height edges of `cloud` against the previous one what the alignment left free.
   void refine_with_height_edges(const CombinedCloud& cloud, OdometryStep& s);
-  /// A same-place cloud at a head pitch neither the model nor the kept other-pitch cloud has
-  /// becomes that pitch's target (match_view_pitch); true when it did.
-  bool keep_as_pitch_target(const CombinedCloud& cloud);
-  /// align_stop_pairs: both pairs of this stop as one cloud against the last stop's two.
-  void align_stop_pair(const CombinedCloud& cloud, OdometryStep& s);
+  /// A same-place cloud, prepared once for both uses: at a head pitch neither the model nor the
+  /// kept other-pitch cloud has it becomes that pitch's target (match_view_pitch); at another
+  /// pitch than the stop's first pair, both are aligned as one (align_stop_pairs).
+  void same_place_cloud(const CombinedCloud& cloud, OdometryStep& s);
+  /// align_stop_pairs: this stop's first pair and `second` as one cloud against the last stop's two.
+  void align_stop_pair(PreparedCloud&& second, const CombinedCloud& cloud, OdometryStep& s);
   /// The target for a cloud at `head_pitch`: the model, and the newest earlier cloud at that pitch.
   PreparedCloud& target_for(double head_pitch, size_t& clouds);
   /// After a fallback: aligns `prepared` to the anchor at its pitch and, when that fits, takes it.
