@@ -109,59 +109,62 @@ int HeightFilter::other_surface(double h, double var_h, double z, double var_z) 
   return z > h + gap ? 1 : z < h - gap ? -1 : 0;
 }
 
-// Walks every free_space_stride-th ray back from its point toward its camera, one cell per step,
-// while it is low enough to pass under a known surface, and clears the cells it passes under
-// (free_space_band, height_filter.hpp).
+// inline: both run per ray run; out of line they cost 3 % of an update (drift bench seed 1).
+inline bool HeightFilter::passes_over(const TileTops& tiles, const Ray& ray, float t0, float t1) const {
+  const auto top = tile_top_between(tiles, ray.x_at(t0), ray.y_at(t0), ray.x_at(t1), ray.y_at(t1));
+  return top && *top < std::min(ray.z_at(t0), ray.z_at(t1)) + static_cast<float>(options_.free_space_margin);
+}
+
+inline bool HeightFilter::clear_cells_under(const Ray& ray, float t, int cells, InsertStats& s) {
+  const float step = static_cast<float>(options_.resolution);
+  const float band = static_cast<float>(options_.free_space_band), margin = static_cast<float>(options_.free_space_margin);
+  for (int k = 0; k < cells; ++k) {
+    const float tk = t + static_cast<float>(k) * step;
+    if (!(tk < ray.length)) break;
+    const float zk = ray.z_at(tk);
+    if (zk + margin >= highest_) break;
+    const int cx = grid_.column_of(ray.x_at(tk)), cy = grid_.row_of(ray.y_at(tk));
+    if (!grid_.contains(cx, cy)) return false;
+    const size_t c = grid_.index(cx, cy);
+    if (!grid_.known(c)) continue;
+    const float below = grid_.heights[c] - zk;
+    if (below < band && below > std::max(margin, 3 * std::sqrt(grid_.variances[c]))) {
+      grid_.heights[c] = kNone;
+      grid_.variances[c] = kNone;
+      --known_;
+      ++s.cells_cleared;
+    }
+  }
+  return true;
+}
+
+// Walks every free_space_stride-th ray back from its point toward its camera while it is low
+// enough to pass under a known surface, and clears the cells it passes under (free_space_band,
+// height_filter.hpp): in runs of half a coarse tile, then of half a fine tile, a run whose tiles
+// hold nothing margin above the ray's lowest point in it is passed in one test; the others are
+// walked cell by cell, and the ray stops where it leaves the grid.
 void HeightFilter::clear_free_space(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<char>& usable,
                                     const Viewpoints& from, InsertStats& s) {
   const float step = static_cast<float>(options_.resolution), skip = static_cast<float>(options_.free_space_skip);
-  const float band = static_cast<float>(options_.free_space_band), margin = static_cast<float>(options_.free_space_margin);
+  const float margin = static_cast<float>(options_.free_space_margin);
+  constexpr int kRun = kTile / 2, kCoarseRun = kCoarseTile / 2;
   for (size_t i = 0; i < points.size(); i += static_cast<size_t>(options_.free_space_stride)) {
     if (!usable[i]) continue;
     const Eigen::Vector3f p = points[i].getVector3fMap(), d = from.of(i) - p;
     const float horizontal = d.head<2>().norm();
     if (!(horizontal > skip)) continue;
-    const Eigen::Vector2f along = d.head<2>() / horizontal;
-    const float rise = d.z() / horizontal;
-    // In runs of half a coarse tile, then of half a fine tile: a run whose tiles hold nothing
-    // margin above the ray's lowest point in it is passed in one test; a run with an end off the
-    // grid is walked cell by cell (it stops there).
-    const auto z_at = [&](float t) { return p.z() + rise * t; };
-    const auto passes_over = [&](const TileTops& tiles, float t0, float t1) {
-      const auto top = tile_top_between(tiles, p.x() + along.x() * t0, p.y() + along.y() * t0, p.x() + along.x() * t1,
-                                        p.y() + along.y() * t1);
-      return top && *top < std::min(z_at(t0), z_at(t1)) + margin;
-    };
-    constexpr int kRun = kTile / 2, kCoarseRun = kCoarseTile / 2;
-    bool off_grid = false;
-    for (float t = skip; t < horizontal && !off_grid;) {
-      if (z_at(t) + margin >= highest_) break;   // no known surface is that far above the ray
+    const Ray ray{p, d.head<2>() / horizontal, d.z() / horizontal, horizontal};
+    bool on_grid = true;
+    for (float t = skip; t < horizontal && on_grid;) {
+      if (ray.z_at(t) + margin >= highest_) break;   // no known surface is that far above the ray
       const float t_coarse = t + kCoarseRun * step;
-      if (passes_over(coarse_, t, std::min(t_coarse - step, horizontal))) {
+      if (passes_over(coarse_, ray, t, std::min(t_coarse - step, horizontal))) {
         t = t_coarse;
         continue;
       }
-      for (; t < std::min(t_coarse, horizontal) && !off_grid; t += kRun * step) {
-        if (z_at(t) + margin >= highest_) break;
-        if (passes_over(fine_, t, std::min(t + (kRun - 1) * step, horizontal))) continue;
-        for (int k = 0; k < kRun; ++k) {
-          const float tk = t + static_cast<float>(k) * step;
-          if (!(tk < horizontal)) break;
-          const float zk = z_at(tk);
-          if (zk + margin >= highest_) break;
-          const int cx = grid_.column_of(p.x() + along.x() * tk), cy = grid_.row_of(p.y() + along.y() * tk);
-          off_grid = !grid_.contains(cx, cy);
-          if (off_grid) break;
-          const size_t c = grid_.index(cx, cy);
-          if (!grid_.known(c)) continue;
-          const float below = grid_.heights[c] - zk;
-          if (below < band && below > std::max(margin, 3 * std::sqrt(grid_.variances[c]))) {
-            grid_.heights[c] = kNone;
-            grid_.variances[c] = kNone;
-            --known_;
-            ++s.cells_cleared;
-          }
-        }
+      for (; t < std::min(t_coarse, horizontal) && on_grid; t += kRun * step) {
+        if (ray.z_at(t) + margin >= highest_) break;
+        if (!passes_over(fine_, ray, t, std::min(t + (kRun - 1) * step, horizontal))) on_grid = clear_cells_under(ray, t, kRun, s);
       }
     }
   }

@@ -118,6 +118,19 @@ class HeightFilter {
   /// An upper bound of the known heights of the cells between (x0, y0) and (x1, y1) from `tiles`;
   /// nullopt when one is off the grid.
   std::optional<float> tile_top_between(const TileTops& tiles, float x0, float y0, float x1, float y1) const;
+  /// A ray walked back from its point toward its camera: at horizontal distance t from the point.
+  struct Ray {
+    Eigen::Vector3f point;
+    Eigen::Vector2f along;   // unit, toward the camera
+    float rise = 0, length = 0;
+    float z_at(float t) const { return point.z() + rise * t; }
+    float x_at(float t) const { return point.x() + along.x() * t; }
+    float y_at(float t) const { return point.y() + along.y() * t; }
+  };
+  /// Whether the ray between t0 and t1 passes free_space_margin above every tile's bound.
+  bool passes_over(const TileTops& tiles, const Ray& ray, float t0, float t1) const;
+  /// Clears the known cells the ray passes under in `cells` steps from t; false when it left the grid there.
+  bool clear_cells_under(const Ray& ray, float t, int cells, InsertStats& s);
 
   HeightFilterOptions options_;
   grid::HeightGrid grid_;
