@@ -576,9 +576,7 @@ TEST(FootstepExecutor, AlternateRaisedViewsRaiseEveryOtherStopOnOpenFloor) {
   // Off (the default): open floor raises nothing.
   Harness low;
   low.set_map(map_of([](double, double) { return 0.0f; }));
-  low.handle(low.executor.on_goal(goal_at(0.64)));
-  low.run(6.0);
-  low.handle(low.executor.on_plan(low.requests.at(0).id, straight_plan(8)));
+  low.plan_goal(goal_at(0.64), straight_plan(8));
   low.run(20.0);
   for (const auto& head : low.heads) EXPECT_NEAR(head.pitch, o.head_pitch, 1e-9);
 }
